@@ -1,0 +1,107 @@
+"""Step 9: compare the predicted shape with the target.
+
+Distances are measured both ways, from points spread uniformly by area on one
+surface to the other surface (predicted -> target and target -> predicted), plus
+the predicted backbone (the ribbons' midpoints) against the target's section
+y = 0. Each distance to a surface is the exact distance to the nearest of the
+triangles whose centroids are nearest the point (a k-d tree over the centroids),
+so the check stays fast on large meshes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.spatial import cKDTree
+
+from .defaults import CHECK_SAMPLES, CHECK_SEED
+from .geometry import point_polyline_distance, sample_surface
+
+__all__ = ["Check", "compare", "surface_distance"]
+
+Array = npt.NDArray[np.float64]
+
+#: Triangles tried per point: those with the nearest centroids.
+_CANDIDATES = 16
+
+
+@dataclass(frozen=True)
+class Check:
+    """How far the predicted shape is from the target (mm).
+
+    Attributes
+    ----------
+    length : float
+        The target's extent along the stretch axis: the scale of the fractions.
+    to_target_rms, to_target_max : float
+        From the predicted surface to the target.
+    to_predicted_rms, to_predicted_max : float
+        From the target to the predicted surface.
+    backbone_rms, backbone_max : float
+        From the predicted backbone to the target's section y = 0.
+    """
+
+    length: float
+    to_target_rms: float
+    to_target_max: float
+    to_predicted_rms: float
+    to_predicted_max: float
+    backbone_rms: float
+    backbone_max: float
+
+    def as_dict(self) -> dict[str, float]:
+        """The distances in mm and, with the suffix ``_fraction``, over the target's length."""
+        values = asdict(self)
+        out = dict(values)
+        for name, value in values.items():
+            if name != "length":
+                out[f"{name}_fraction"] = value / self.length
+        return out
+
+
+def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
+    """Distance from each of ``points (n, 3)`` to a triangle mesh."""
+    from trimesh.triangles import closest_point
+
+    triangles = vertices[faces]
+    candidates = min(_CANDIDATES, len(faces))
+    _, nearest = cKDTree(triangles.mean(axis=1)).query(points, k=candidates)
+    nearest = np.asarray(nearest).reshape(len(points), candidates)
+    repeated = np.repeat(points, candidates, axis=0)
+    closest = closest_point(triangles[nearest.ravel()], repeated)
+    distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
+    return np.asarray(distance.min(axis=1))
+
+
+def _rms(values: Array) -> float:
+    return float(np.sqrt(np.mean(values**2)))
+
+
+def compare(
+    predicted_vertices: Array,
+    predicted_faces: npt.NDArray[np.intp],
+    predicted_backbone: Array,
+    target_vertices: Array,
+    target_faces: npt.NDArray[np.intp],
+    target_backbone: Array,
+    length: float,
+    samples: int = CHECK_SAMPLES,
+    seed: int = CHECK_SEED,
+) -> Check:
+    """Distances between a predicted surface and its target, both ways."""
+    on_predicted = sample_surface(predicted_vertices, predicted_faces, samples, seed)
+    on_target = sample_surface(target_vertices, target_faces, samples, seed + 1)
+    to_target = surface_distance(on_predicted, target_vertices, target_faces)
+    to_predicted = surface_distance(on_target, predicted_vertices, predicted_faces)
+    backbone = point_polyline_distance(predicted_backbone, target_backbone)
+    return Check(
+        length=float(length),
+        to_target_rms=_rms(to_target),
+        to_target_max=float(to_target.max()),
+        to_predicted_rms=_rms(to_predicted),
+        to_predicted_max=float(to_predicted.max()),
+        backbone_rms=_rms(backbone),
+        backbone_max=float(backbone.max()),
+    )

@@ -1,0 +1,31 @@
+"""Defaults and numerical tolerances, kept in one place.
+
+Lengths are millimetres.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "BOUNDARY_WIDTH",
+    "CHECK_SAMPLES",
+    "CHECK_SEED",
+    "FIT_SAMPLES",
+    "RIBBON_SAMPLES",
+    "RIBBON_WIDTH",
+    "UNITS",
+]
+
+#: Width of the continuous boundary ribbon (paper: 1.5 mm).
+BOUNDARY_WIDTH = 1.5
+#: Pitch of the parallel cuts, i.e. the width of one discrete ribbon (paper: 1.5 mm).
+RIBBON_WIDTH = 1.5
+#: Samples along each ribbon of a predicted surface.
+RIBBON_SAMPLES = 33
+#: Samples along the elastica when a geodesic is fitted.
+FIT_SAMPLES = 2001
+#: Points sampled on each surface for the forward check.
+CHECK_SAMPLES = 20000
+#: Seed of those samples, so that a check is repeatable.
+CHECK_SEED = 0
+#: Millimetres per unit of the target file.
+UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}

@@ -1,0 +1,239 @@
+"""The whole inverse design in one call: target mesh -> precursor -> pattern -> check.
+
+>>> import kiri_inverse                                        # doctest: +SKIP
+>>> result = kiri_inverse.design("targets/vase.stl")          # doctest: +SKIP
+>>> result.eps_re, result.pattern.size                        # doctest: +SKIP
+>>> result.write_dxf("vase.dxf")                              # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import __version__
+from .check import Check, compare
+from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
+from .dxf import write_dxf
+from .elastica import ElasticaFit, fit_elastica
+from .extract import Curves, extract
+from .files import write_json, write_mesh
+from .forward import Predicted, forward
+from .load import Mesh, load_mesh, mesh_from_arrays
+from .mapping import Precursor, map_eq4
+from .orient import Target, orient
+from .pattern import Pattern, make_pattern
+
+__all__ = ["Design", "design"]
+
+TargetLike = str | os.PathLike[str] | Mesh | tuple[npt.ArrayLike, npt.ArrayLike]
+
+
+@dataclass(frozen=True)
+class Design:
+    """Everything the inverse design found, step by step.
+
+    Attributes
+    ----------
+    target : Target
+        The target in the design frame.
+    curves : Curves
+        Gamma, B and G.
+    fit : ElasticaFit
+        The elastica fitted to G.
+    precursor : Precursor
+        Eq. 4: eta_x, eta_y, Gamma^P and eps_re.
+    pattern : Pattern
+        The sheet to cut.
+    predicted : Predicted or None
+        The forward model's shape of the pattern at eps_re (None without the check).
+    check : Check or None
+        How far that shape is from the target.
+    units : str
+        The unit the target file was read in.
+    """
+
+    target: Target
+    curves: Curves
+    fit: ElasticaFit
+    precursor: Precursor
+    pattern: Pattern
+    predicted: Predicted | None
+    check: Check | None
+    units: str
+
+    @property
+    def eta_x(self) -> float:
+        """Scale factor along the stretch axis, Gamma -> Gamma^P."""
+        return self.precursor.eta_x
+
+    @property
+    def eta_y(self) -> float:
+        """Scale factor across the stretch axis, Gamma -> Gamma^P."""
+        return self.precursor.eta_y
+
+    @property
+    def eps_re(self) -> float:
+        """The strain to stretch the sheet by."""
+        return self.precursor.eps_re
+
+    def report(self) -> dict[str, Any]:
+        """The design as plain JSON-ready data (see the README for the fields)."""
+        width, height = self.pattern.size
+        target = self.target
+        return {
+            "kiri_inverse_version": __version__,
+            "source": target.source,
+            "units": self.units,
+            "eta_x": self.eta_x,
+            "eta_y": self.eta_y,
+            "eps_re": self.eps_re,
+            "k": self.fit.k,
+            "m": self.fit.m,
+            "chord_ratio": self.fit.chord_ratio,
+            "station_x": self.curves.station,
+            "geodesic_length": self.fit.length,
+            "chord": self.fit.chord,
+            "elastica_rms": self.fit.rms,
+            "fit_k": self.fit.k_fit,
+            "fit_rms": self.fit.fit_rms,
+            "n_ribbons": int(len(self.pattern.stations)),
+            "n_cuts": int(len(self.pattern.cuts)),
+            "ribbon_width": self.pattern.ribbon_width,
+            "boundary_width": self.pattern.boundary_width,
+            "sheet_size_mm": [width, height],
+            "target_length": target.length,
+            "boundary_flatness": self.curves.boundary_flatness,
+            "frame": {
+                "stretch_axis": target.rotation[0].tolist(),
+                "up": target.rotation[2].tolist(),
+                "origin": target.origin.tolist(),
+            },
+            "repairs": dict(target.repairs),
+            "precursor_boundary": self.pattern.boundary.tolist(),
+            "check": None if self.check is None else {"model": "affine", **self.check.as_dict()},
+        }
+
+    def summary(self) -> str:
+        """A one-screen summary of the design."""
+        width, height = self.pattern.size
+        lines = [
+            f"target      {self.target.source}  ({self.target.length:.2f} mm long, "
+            f"{len(self.target.faces)} faces)",
+            f"geodesic    at x = {self.curves.station:.2f} mm: length {self.fit.length:.3f} mm, "
+            f"chord {self.fit.chord:.3f} mm, k = {self.fit.k:.4f} (m = {self.fit.m:.4f})",
+            f"elastica    free fit k = {self.fit.k_fit:.4f}, RMS {self.fit.fit_rms:.3f} mm",
+            f"Eq. 4       eta_x = {self.eta_x:.4f}   eta_y = {self.eta_y:.4f}   "
+            f"eps_re = {self.eps_re:.4f}",
+            f"sheet       {width:.2f} x {height:.2f} mm, {len(self.pattern.stations)} ribbons, "
+            f"{len(self.pattern.cuts)} cuts (ribbon {self.pattern.ribbon_width:g} mm, "
+            f"boundary {self.pattern.boundary_width:g} mm)",
+        ]
+        if self.check is not None:
+            c, length = self.check, self.check.length
+            lines.append(
+                f"check       predicted -> target RMS {c.to_target_rms:.3f} mm "
+                f"({100 * c.to_target_rms / length:.2f} %), max {c.to_target_max:.3f} mm "
+                f"({100 * c.to_target_max / length:.2f} %)"
+            )
+            lines.append(
+                f"            target -> predicted RMS {c.to_predicted_rms:.3f} mm "
+                f"({100 * c.to_predicted_rms / length:.2f} %), max {c.to_predicted_max:.3f} mm "
+                f"({100 * c.to_predicted_max / length:.2f} %); backbone max "
+                f"{c.backbone_max:.3f} mm"
+            )
+        return "\n".join(lines)
+
+    def write_dxf(self, path: str | os.PathLike[str]) -> None:
+        """Write the laser-cut DXF."""
+        write_dxf(self.pattern, path)
+
+    def write_report(self, path: str | os.PathLike[str]) -> None:
+        """Write :meth:`report` as JSON."""
+        write_json(self.report(), path)
+
+    def write_predicted(self, path: str | os.PathLike[str]) -> None:
+        """Write the predicted surface (design frame, mm) as STL or PLY."""
+        if self.predicted is None:
+            raise ValueError("this design was made without the forward check")
+        write_mesh(self.predicted.vertices, self.predicted.faces, path)
+
+
+def _as_mesh(target: TargetLike, units: str) -> Mesh:
+    if isinstance(target, Mesh):
+        return target
+    if isinstance(target, tuple):
+        return mesh_from_arrays(*target, units=units)
+    if hasattr(target, "vertices") and hasattr(target, "faces"):
+        return mesh_from_arrays(target.vertices, target.faces, units=units, source="<mesh>")
+    return load_mesh(target, units=units)
+
+
+def design(
+    target: TargetLike,
+    *,
+    ribbon_width: float = RIBBON_WIDTH,
+    boundary_width: float = BOUNDARY_WIDTH,
+    station: float | None = None,
+    units: str = "mm",
+    stretch_axis: npt.ArrayLike | None = None,
+    check: bool = True,
+) -> Design:
+    """Design the kirigami sheet that pops up into ``target``.
+
+    Parameters
+    ----------
+    target : path, Mesh, (vertices, faces) or trimesh.Trimesh
+        The target surface: an open dome whose boundary is the sheet's outline.
+    ribbon_width : float
+        Pitch of the parallel cuts (mm).
+    boundary_width : float
+        Width of the continuous boundary ribbon (mm).
+    station : float, optional
+        x (mm, from the centre of the target along the stretch axis) of the
+        representative geodesic; default where the boundary is widest.
+    units : {"mm", "cm", "m", "in"}
+        Unit of the target's coordinates.
+    stretch_axis : (3,) float, optional
+        Stretch direction in the target's coordinates; default its principal axis.
+    check : bool
+        Run the forward check (the predicted shape and its distance to the target).
+
+    Raises
+    ------
+    KiriError
+        Its subclasses say what is wrong: ``MeshError`` (the target),
+        ``OptionError`` (an argument), ``InfeasibleError`` (no sheet reaches it).
+    """
+    mesh = _as_mesh(target, units)
+    oriented = orient(mesh, stretch_axis)
+    curves = extract(oriented, station)
+    fit = fit_elastica(curves.geodesic)
+    precursor = map_eq4(curves.boundary, fit.length, fit.chord)
+    pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width)
+    predicted = result = None
+    if check:
+        predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
+        result = compare(
+            predicted.vertices,
+            predicted.faces,
+            predicted.backbone,
+            oriented.vertices,
+            oriented.faces,
+            curves.backbone,
+            oriented.length,
+        )
+    return Design(
+        target=oriented,
+        curves=curves,
+        fit=fit,
+        precursor=precursor,
+        pattern=pattern,
+        predicted=predicted,
+        check=result,
+        units=units,
+    )

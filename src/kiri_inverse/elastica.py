@@ -1,0 +1,229 @@
+"""The pinned first-mode elastica of one ribbon, and its fit to a geodesic.
+
+Conventions (MODEL.md section 2): ``k`` is the elliptic *modulus*,
+``k = sin(theta0 / 2)``; scipy's elliptic functions take the *parameter*
+``m = k**2``. With ``K = K(m)``, ``E = E(m)``, ``lam = 2 K / L`` and the arc length
+``s`` in ``[-L/2, L/2]`` from the midpoint::
+
+    y(s) = (2 / lam) E(am(lam s | m) | m) - s      (along the chord)
+    w(s) = (2 k / lam) cn(lam s | m)               (deflection)
+
+``scipy.special.ellipeinc`` jumps at isolated inputs (scipy issue 19498), so the
+incomplete integral of the second kind is evaluated with Carlson's forms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import brentq, minimize_scalar
+from scipy.spatial import cKDTree
+from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
+
+from .defaults import FIT_SAMPLES
+from .errors import InfeasibleError
+
+__all__ = [
+    "ElasticaFit",
+    "bending_energy",
+    "chord_ratio",
+    "ellipeinc",
+    "end_angle",
+    "fit_elastica",
+    "max_modulus",
+    "modulus_from_chord_ratio",
+    "peak_curvature",
+    "ribbon",
+    "rise",
+]
+
+Array = npt.NDArray[np.float64]
+
+
+def ellipeinc(phi: npt.ArrayLike, m: float) -> Array:
+    """Incomplete elliptic integral of the second kind ``E(phi | m)``, |phi| <= pi/2.
+
+    Carlson's form ``sin(phi) R_F(c, d, 1) - (m/3) sin(phi)^3 R_D(c, d, 1)`` with
+    ``c = cos(phi)^2``, ``d = 1 - m sin(phi)^2``.
+
+    >>> float(round(ellipeinc(np.pi / 2, 0.36), 9)) == round(float(ellipe(0.36)), 9)
+    True
+    """
+    phi = np.asarray(phi, dtype=float)
+    s = np.sin(phi)
+    c = np.cos(phi) ** 2
+    d = 1.0 - m * s * s
+    return np.asarray(s * elliprf(c, d, 1.0) - (m / 3.0) * s**3 * elliprd(c, d, 1.0))
+
+
+def chord_ratio(k: npt.ArrayLike) -> Array:
+    """Chord over length of the elastica of modulus ``k``: ``2 E / K - 1``."""
+    m = np.asarray(k, dtype=float) ** 2
+    return np.asarray(2.0 * ellipe(m) / ellipk(m) - 1.0)
+
+
+@cache
+def max_modulus() -> float:
+    """The modulus at which the chord vanishes (the ribbon's ends meet), ~0.9089."""
+    return float(brentq(lambda k: float(chord_ratio(k)), 0.5, 0.99, xtol=1e-15))
+
+
+def modulus_from_chord_ratio(r: float) -> float:
+    """The modulus ``k`` of the elastica whose chord is ``r`` times its length.
+
+    Raises
+    ------
+    InfeasibleError
+        When ``r`` is not in ``(0, 1)``: an elastica is shorter than its chord
+        never, and reaches a chord of zero at ``k = max_modulus()``.
+    """
+    if not 0.0 < r < 1.0:
+        raise InfeasibleError(
+            f"chord ratio {r:.6g} is outside (0, 1): no buckled elastica has it"
+        )
+    return float(brentq(lambda k: float(chord_ratio(k)) - r, 0.0, max_modulus(), xtol=1e-15))
+
+
+def rise(length: npt.ArrayLike, k: float) -> Array:
+    """Midpoint rise ``A = k L / K`` of a ribbon of flat length ``L``."""
+    return np.asarray(k * np.asarray(length, dtype=float) / ellipk(k * k))
+
+
+def end_angle(k: float) -> float:
+    """End angle ``theta0 = 2 asin(k)`` in radians (past 90 deg the ribbon overhangs)."""
+    return float(2.0 * np.arcsin(k))
+
+
+def peak_curvature(length: npt.ArrayLike, k: float) -> Array:
+    """Curvature at the midpoint, ``2 k lam = 4 k K / L``."""
+    return np.asarray(4.0 * k * ellipk(k * k) / np.asarray(length, dtype=float))
+
+
+def bending_energy(length: float, k: float, bending_stiffness: float) -> float:
+    """Bending energy ``U = 8 EI K (E - (1 - k^2) K) / L`` of one ribbon."""
+    m = k * k
+    K, E = ellipk(m), ellipe(m)
+    return float(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / length)
+
+
+def ribbon(length: float, k: float, samples: int) -> tuple[Array, Array, Array]:
+    """Sample one ribbon uniformly in arc length.
+
+    Returns
+    -------
+    s : (samples,) float
+        Arc length from the midpoint, from ``-L/2`` to ``L/2``.
+    y : (samples,) float
+        Position along the chord, from ``-chord/2`` to ``chord/2``.
+    w : (samples,) float
+        Deflection from the chord (positive, zero at the ends).
+    """
+    m = k * k
+    lam = 2.0 * ellipk(m) / length
+    s = np.linspace(-0.5 * length, 0.5 * length, samples)
+    _, cn, _, phase = ellipj(lam * s, m)
+    y = (2.0 / lam) * ellipeinc(np.clip(phase, -np.pi / 2, np.pi / 2), m) - s
+    w = (2.0 * k / lam) * cn
+    w[[0, -1]] = 0.0
+    return s, y, w
+
+
+@dataclass(frozen=True)
+class ElasticaFit:
+    """An elastica fitted to a geodesic, in the geodesic's own plane.
+
+    Attributes
+    ----------
+    k, m : float
+        Modulus and parameter of the design's elastica: the one with the
+        geodesic's length and chord (MODEL.md section 4, step 4).
+    length, chord : float
+        Length of the geodesic and distance between its end points (mm).
+    chord_ratio : float
+        ``chord / length``, measured from the geodesic.
+    rms : float
+        RMS distance (mm) of the geodesic's points from the design's elastica.
+    k_fit : float
+        Modulus of the free shape fit: least squares over ``k``, chord fixed.
+    fit_rms : float
+        RMS distance (mm) of the geodesic from the free fit's elastica; it says how
+        far the geodesic is from any elastica.
+    """
+
+    k: float
+    m: float
+    length: float
+    chord: float
+    chord_ratio: float
+    rms: float
+    k_fit: float
+    fit_rms: float
+
+
+def _plane_coordinates(points: Array) -> Array:
+    """Coordinates ``(along the chord from its midpoint, off the chord)`` of a curve.
+
+    The plane contains the chord and is the one the curve spreads in most.
+    """
+    start, end = points[0], points[-1]
+    along = (end - start) / np.linalg.norm(end - start)
+    rel = points - 0.5 * (start + end)
+    off = rel - np.outer(rel @ along, along)
+    _, _, vt = np.linalg.svd(off, full_matrices=False)
+    normal = vt[0]
+    if np.mean(off @ normal) < 0:
+        normal = -normal
+    return np.column_stack([rel @ along, off @ normal, rel @ np.cross(along, normal)])
+
+
+def _residual_rms(coords: Array, chord: float, k: float) -> float:
+    """RMS distance of curve points (in plane coordinates) from an elastica of given chord."""
+    _, y, w = ribbon(chord / float(chord_ratio(k)), k, FIT_SAMPLES)
+    curve = np.column_stack([y, w, np.zeros_like(y)])
+    distance, _ = cKDTree(curve).query(coords)
+    return float(np.sqrt(np.mean(distance**2)))
+
+
+def fit_elastica(points: Array) -> ElasticaFit:
+    """Fit the elastica to a geodesic polyline ``(n, 3)`` whose ends are the ribbon's ends.
+
+    Raises
+    ------
+    InfeasibleError
+        When the geodesic is no longer than its chord (a flat target).
+    """
+    points = np.asarray(points, dtype=float)
+    length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+    chord = float(np.linalg.norm(points[-1] - points[0]))
+    ratio = chord / length
+    if ratio >= 1.0 - 1e-9:
+        raise InfeasibleError(
+            f"the geodesic ({length:.4f} mm) is no longer than its chord ({chord:.4f} mm): "
+            "the target is flat there and no ribbon buckles into it"
+        )
+    k = modulus_from_chord_ratio(ratio)
+    coords = _plane_coordinates(points)
+    top = max_modulus() - 1e-6
+    grid = np.linspace(0.02, top, 46)
+    errors = [_residual_rms(coords, chord, kk) for kk in grid]
+    best = int(np.argmin(errors))
+    low, high = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
+    result = minimize_scalar(
+        lambda kk: _residual_rms(coords, chord, kk),
+        bounds=(low, high),
+        method="bounded",
+        options={"xatol": 1e-7},
+    )
+    return ElasticaFit(
+        k=k,
+        m=k * k,
+        length=length,
+        chord=chord,
+        chord_ratio=ratio,
+        rms=_residual_rms(coords, chord, k),
+        k_fit=float(result.x),
+        fit_rms=float(result.fun),
+    )

@@ -1,0 +1,217 @@
+"""Step 3: extract the curves of the design from an oriented target.
+
+- Gamma, the boundary, ordered and closed, in z = 0;
+- B, the backbone: the section by the plane y = 0, ordered from -x to +x;
+- G, the representative geodesic between the two boundary points of one station
+  ``x = station`` (default: where Gamma is widest).
+
+The geodesic is traced with potpourri3d's ``EdgeFlipGeodesicSolver``, which
+returns the exact polyhedral geodesic (MODEL.md section 7 measured -0.003 % at 41k
+faces), after the two end points are inserted into the mesh as vertices. The
+heat-method distance solver is not used for lengths: with its default time step it
+comes out 0.7-35 % short on the meshes measured there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import minimize_scalar
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+from .errors import MeshError, OptionError
+from .geometry import crossings, polyline_length, widths
+from .orient import Target
+
+__all__ = ["Curves", "backbone", "extract", "geodesic", "widest_station"]
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Curves:
+    """The curves of a target that the design is made from.
+
+    Attributes
+    ----------
+    boundary : (n, 2) float
+        Gamma, counter-clockwise, in the plane z = 0.
+    backbone : (p, 3) float
+        B, the section y = 0, ordered from -x to +x.
+    geodesic : (q, 3) float
+        G, from the boundary point at ``y < 0`` to the one at ``y > 0``.
+    station : float
+        The x of G's end points.
+    boundary_flatness : float
+        Largest distance (mm) of the target's boundary from its best-fit plane.
+    """
+
+    boundary: Array
+    backbone: Array
+    geodesic: Array
+    station: float
+    boundary_flatness: float
+
+    @property
+    def geodesic_length(self) -> float:
+        """Length of G (mm)."""
+        return polyline_length(self.geodesic)
+
+    @property
+    def chord(self) -> float:
+        """Distance between G's end points (mm)."""
+        return float(np.linalg.norm(self.geodesic[-1] - self.geodesic[0]))
+
+
+def widest_station(boundary: Array) -> float:
+    """The x where the boundary's extent in y is largest."""
+    x = boundary[:, 0]
+    grid = np.linspace(x.min(), x.max(), 1001)[1:-1]
+    best = int(np.argmax(widths(boundary, grid)))
+    step = grid[1] - grid[0]
+    result = minimize_scalar(
+        lambda u: -float(widths(boundary, np.array([u]))[0]),
+        bounds=(grid[best] - step, grid[best] + step),
+        method="bounded",
+        options={"xatol": 1e-9 * (x.max() - x.min())},
+    )
+    return float(result.x)
+
+
+def _chain(segments: Array, tolerance: float) -> list[Array]:
+    """Join line segments ``(n, 2, 3)`` into polylines, longest first."""
+    points = segments.reshape(-1, 3)
+    pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
+    graph = coo_matrix(
+        (np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(points), len(points))
+    )
+    _, label = connected_components(graph, directed=False)
+    ends = label.reshape(-1, 2)
+    ends = ends[ends[:, 0] != ends[:, 1]]
+    neighbours: dict[int, list[int]] = {}
+    for a, b in ends.tolist():
+        if b not in neighbours.setdefault(a, []):
+            neighbours[a].append(b)
+        if a not in neighbours.setdefault(b, []):
+            neighbours[b].append(a)
+    position = {}
+    for index, node in enumerate(label):
+        position.setdefault(int(node), points[index])
+    unvisited = set(neighbours)
+    lines = []
+    while unvisited:
+        starts = [n for n in unvisited if len(neighbours[n]) == 1]
+        node = min(starts) if starts else min(unvisited)
+        line = [node]
+        unvisited.discard(node)
+        while True:
+            following = [n for n in neighbours[node] if n in unvisited]
+            if not following:
+                break
+            node = following[0]
+            line.append(node)
+            unvisited.discard(node)
+        lines.append(np.array([position[n] for n in line]))
+    return sorted(lines, key=polyline_length, reverse=True)
+
+
+def backbone(target: Target) -> Array:
+    """B: the longest piece of the section of the target by y = 0, from -x to +x.
+
+    Raises
+    ------
+    MeshError
+        When the plane y = 0 does not cut the target.
+    """
+    import trimesh
+
+    mesh = trimesh.Trimesh(target.vertices, target.faces, process=False, validate=False)
+    segments = trimesh.intersections.mesh_plane(mesh, [0.0, 1.0, 0.0], [0.0, 0.0, 0.0])
+    if len(segments) == 0:
+        raise MeshError(f"{target.source}: the plane y = 0 does not cut the target")
+    line = _chain(np.asarray(segments), 1e-9 * max(target.length, 1.0))[0]
+    return line[::-1].copy() if line[0, 0] > line[-1, 0] else line
+
+
+def _insert_boundary_vertex(
+    vertices: Array, faces: npt.NDArray[np.intp], edge: tuple[int, int], t: float
+) -> tuple[Array, npt.NDArray[np.intp], int]:
+    """Split the boundary edge ``edge`` at parameter ``t`` and its one face in two."""
+    a, b = edge
+    if t < 1e-9:
+        return vertices, faces, a
+    if t > 1.0 - 1e-9:
+        return vertices, faces, b
+    point = vertices[a] + t * (vertices[b] - vertices[a])
+    new = len(vertices)
+    has_a, has_b = (faces == a).any(axis=1), (faces == b).any(axis=1)
+    face = int(np.flatnonzero(has_a & has_b)[0])
+    corners = faces[face].tolist()
+    i = corners.index(a)
+    # Keep the face's orientation whichever way it runs along the edge.
+    if corners[(i + 1) % 3] == b:
+        c = corners[(i + 2) % 3]
+        split = [[a, new, c], [new, b, c]]
+    else:
+        c = corners[(i + 1) % 3]
+        split = [[a, c, new], [new, c, b]]
+    faces = np.concatenate([np.delete(faces, face, axis=0), np.array(split, dtype=faces.dtype)])
+    return np.vstack([vertices, point]), faces, new
+
+
+def geodesic(target: Target, station: float) -> Array:
+    """G: the geodesic over the target between its two boundary points at ``x = station``.
+
+    Returns the path ``(q, 3)`` from the point at the lowest y to the one at the highest.
+
+    Raises
+    ------
+    OptionError
+        When the station is not inside the target's extent along x.
+    MeshError
+        When potpourri3d cannot trace the path (a broken or non-manifold mesh).
+    """
+    boundary = target.boundary
+    _, segment, t = crossings(boundary, station)
+    x = boundary[:, 0]
+    if segment.size < 2:
+        raise OptionError(
+            f"--station: {station:g} mm is outside the target, whose x runs from "
+            f"{x.min():.3f} to {x.max():.3f} mm"
+        )
+    loop = target.loop
+    vertices, faces = target.vertices, target.faces
+    ends = []
+    for index, position in ((segment[0], t[0]), (segment[-1], t[-1])):
+        edge = (int(loop[index]), int(loop[(index + 1) % len(loop)]))
+        vertices, faces, vertex = _insert_boundary_vertex(vertices, faces, edge, float(position))
+        ends.append(vertex)
+    import potpourri3d as pp3d
+
+    try:
+        solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
+        path = np.asarray(solver.find_geodesic_path(ends[0], ends[1]), dtype=float)
+    except Exception as error:  # the C++ solver reports a broken mesh as a RuntimeError
+        raise MeshError(f"{target.source}: the geodesic cannot be traced ({error})") from None
+    if len(path) < 2:
+        raise MeshError(f"{target.source}: the geodesic at x = {station:g} mm is empty")
+    return path
+
+
+def extract(target: Target, station: float | None = None) -> Curves:
+    """Extract Gamma, B and G from an oriented target."""
+    boundary = target.boundary
+    if station is None:
+        station = widest_station(boundary)
+    path = geodesic(target, station)
+    return Curves(
+        boundary=boundary,
+        backbone=backbone(target),
+        geodesic=path,
+        station=float(station),
+        boundary_flatness=float(np.abs(target.vertices[target.loop, 2]).max()),
+    )

@@ -1,0 +1,95 @@
+"""Writing output files so that nothing is ever half-written.
+
+Each file is written to a temporary file in the folder it goes to, then renamed
+over the destination: a failure (or Ctrl-C) leaves any earlier file as it was.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .errors import OutputError
+
+__all__ = ["atomic_write", "check_output_path", "write_json", "write_mesh"]
+
+#: Suffixes of the predicted-surface file.
+MESH_FORMATS = (".stl", ".ply")
+
+
+def check_output_path(path: str | os.PathLike[str], option: str) -> Path:
+    """Check that an output can be written at ``path``, before any work is done.
+
+    Raises
+    ------
+    OutputError
+        The path is a directory, or its folder does not exist or is not writable.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{option}: {path} is a directory, not a file")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{option}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise OutputError(f"{option}: the folder {folder} is not writable")
+    return path
+
+
+def atomic_write(path: str | os.PathLike[str], write: Callable[[str], Any]) -> None:
+    """Call ``write(temporary_path)`` and rename the result to ``path``.
+
+    Raises
+    ------
+    OutputError
+        When the file cannot be created or renamed.
+    """
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    try:
+        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
+        os.close(handle)
+    except OSError as error:
+        raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
+    try:
+        write(temporary)
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except OSError as error:
+        raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def write_json(data: dict[str, Any], path: str | os.PathLike[str]) -> None:
+    """Write ``data`` as indented JSON, atomically."""
+    text = json.dumps(data, indent=2, allow_nan=False) + "\n"
+    atomic_write(path, lambda temporary: Path(temporary).write_text(text, encoding="utf-8"))
+
+
+def write_mesh(
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], path: str | os.PathLike[str]
+) -> None:
+    """Write a triangle mesh as STL or PLY (by the path's suffix), atomically.
+
+    Raises
+    ------
+    OutputError
+        For another suffix.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in MESH_FORMATS:
+        raise OutputError(f"{path}: the mesh format must be one of {', '.join(MESH_FORMATS)}")
+    import trimesh
+
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    atomic_write(path, lambda temporary: mesh.export(temporary, file_type=suffix[1:]))

@@ -1,0 +1,189 @@
+"""Small geometric helpers over numpy arrays shared by the pipeline steps.
+
+A *loop* is a closed polygon given as ``(n, 2)`` points without the first point
+repeated at the end.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import brentq
+
+__all__ = [
+    "boundary_loops",
+    "chords",
+    "crossings",
+    "perimeter",
+    "perimeter_preserving_scale",
+    "point_polyline_distance",
+    "rows_to_mesh",
+    "polyline_length",
+    "sample_surface",
+    "signed_area",
+    "widths",
+]
+
+Array = npt.NDArray[np.float64]
+
+
+def perimeter(loop: Array) -> float:
+    """Perimeter of a closed loop ``(n, 2)`` or ``(n, 3)``."""
+    return float(np.linalg.norm(np.roll(loop, -1, axis=0) - loop, axis=1).sum())
+
+
+def polyline_length(points: Array) -> float:
+    """Length of an open polyline ``(n, d)``."""
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
+def signed_area(loop: Array) -> float:
+    """Signed area of a loop ``(n, 2)``: positive when counter-clockwise."""
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def crossings(loop: Array, x: float) -> tuple[Array, npt.NDArray[np.intp], Array]:
+    """Where a loop crosses the vertical line ``X = x``.
+
+    Returns
+    -------
+    y : (c,) float
+        Ordinates of the crossings, ascending.
+    segment : (c,) int
+        Index ``i`` of the crossed segment ``loop[i] -> loop[i + 1]``.
+    t : (c,) float
+        Position on that segment, in ``[0, 1)``.
+    """
+    a = loop
+    b = np.roll(loop, -1, axis=0)
+    # Half-open rule: a vertex exactly on the line is counted once.
+    hit = ((a[:, 0] <= x) & (x < b[:, 0])) | ((b[:, 0] <= x) & (x < a[:, 0]))
+    segment = np.flatnonzero(hit)
+    t = (x - a[segment, 0]) / (b[segment, 0] - a[segment, 0])
+    y = a[segment, 1] + t * (b[segment, 1] - a[segment, 1])
+    order = np.argsort(y)
+    return y[order], segment[order], t[order]
+
+
+def chords(loop: Array, xs: npt.ArrayLike) -> tuple[Array, Array]:
+    """Lowest and highest crossings ``(y_low, y_high)`` of a loop at each station ``xs``.
+
+    Both are ``nan`` where the vertical line misses the loop.
+    """
+    a = loop[None, :, :]
+    b = np.roll(loop, -1, axis=0)[None, :, :]
+    x = np.atleast_1d(np.asarray(xs, dtype=float))[:, None]
+    hit = ((a[..., 0] <= x) & (x < b[..., 0])) | ((b[..., 0] <= x) & (x < a[..., 0]))
+    dx = np.where(hit, b[..., 0] - a[..., 0], 1.0)
+    y = a[..., 1] + (x - a[..., 0]) / dx * (b[..., 1] - a[..., 1])
+    found = hit.sum(axis=1) >= 2
+    high = np.where(found, np.where(hit, y, -np.inf).max(axis=1), np.nan)
+    low = np.where(found, np.where(hit, y, np.inf).min(axis=1), np.nan)
+    return low, high
+
+
+def widths(loop: Array, xs: npt.ArrayLike) -> Array:
+    """Extent in y of a loop, ``y_high - y_low``, at each station of ``xs`` (0 outside)."""
+    low, high = chords(loop, xs)
+    return np.nan_to_num(high - low, nan=0.0)
+
+
+def perimeter_preserving_scale(loop: Array, fixed_scale: float, fixed_axis: int) -> float:
+    """Scale of the other axis that keeps a loop's perimeter under an affine stretch.
+
+    The loop is scaled by ``fixed_scale`` along ``fixed_axis`` (0 for x, 1 for y)
+    and by the returned factor ``s`` along the other axis, with ``s`` chosen so that
+    the perimeter is unchanged (the perimeter grows monotonically with ``s``, so
+    the root is unique). ``nan`` is returned when no positive ``s`` keeps the
+    perimeter: the fixed stretch alone already makes the loop longer.
+    """
+    edges = np.roll(loop, -1, axis=0) - loop
+    fixed = fixed_scale * edges[:, fixed_axis]
+    free = edges[:, 1 - fixed_axis]
+    target = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
+
+    def excess(s: float) -> float:
+        return float(np.hypot(fixed, s * free).sum()) - target
+
+    if excess(0.0) >= 0.0:
+        return float("nan")
+    high = 1.0
+    while excess(high) < 0.0:
+        high *= 2.0
+    return float(brentq(excess, 0.0, high, xtol=1e-14, rtol=1e-14))
+
+
+def point_polyline_distance(points: Array, polyline: Array) -> Array:
+    """Distance from each of ``points (n, d)`` to an open polyline ``(m, d)``."""
+    a = polyline[:-1][None, :, :]
+    d = np.diff(polyline, axis=0)[None, :, :]
+    p = points[:, None, :]
+    t = np.clip(((p - a) * d).sum(-1) / np.maximum((d * d).sum(-1), 1e-300), 0.0, 1.0)
+    nearest = a + t[..., None] * d
+    return np.linalg.norm(p - nearest, axis=-1).min(axis=1)
+
+
+def sample_surface(
+    vertices: Array, faces: npt.NDArray[np.intp], count: int, seed: int
+) -> Array:
+    """``count`` points spread uniformly by area over a triangle mesh, repeatably."""
+    rng = np.random.default_rng(seed)
+    tri = vertices[faces]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    face = rng.choice(len(faces), size=count, p=area / area.sum())
+    u, v = rng.random((2, count))
+    flip = u + v > 1.0
+    u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
+    t = tri[face]
+    return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
+
+
+def boundary_loops(faces: npt.NDArray[np.intp]) -> list[npt.NDArray[np.intp]]:
+    """The boundary loops of a triangle mesh, each an ordered array of vertex indices.
+
+    A boundary edge belongs to one face only. Each loop follows the boundary edges
+    in the direction the faces give them. A vertex where several loops touch
+    (a pinched boundary) makes the walk ambiguous; the loops are then still
+    closed but the pinch is split arbitrarily.
+    """
+    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    key = np.sort(edges, axis=1)
+    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    boundary = edges[counts[inverse.ravel()] == 1]
+    if len(boundary) == 0:
+        return []
+    successor: dict[int, int] = {}
+    for start, end in boundary.tolist():
+        successor.setdefault(start, end)
+    loops = []
+    unvisited = set(successor)
+    while unvisited:
+        start = min(unvisited)
+        loop = [start]
+        unvisited.discard(start)
+        node = successor[start]
+        while node != start and node in unvisited:
+            loop.append(node)
+            unvisited.discard(node)
+            node = successor[node]
+        loops.append(np.asarray(loop, dtype=np.intp))
+    return loops
+
+
+def rows_to_mesh(rows: Array, start: Array, end: Array) -> tuple[Array, npt.NDArray[np.intp]]:
+    """Join rows of points ``(q, s, 3)`` into a triangle mesh closed by two apexes.
+
+    Row ``i`` is joined to row ``i + 1`` by two triangles per quad; the first row is
+    joined to the point ``start`` and the last to ``end`` by fans. Faces run the same
+    way round throughout.
+    """
+    q, s, _ = rows.shape
+    grid = np.arange(q * s).reshape(q, s)
+    a, b = grid[:-1, :-1].ravel(), grid[:-1, 1:].ravel()
+    c, d = grid[1:, :-1].ravel(), grid[1:, 1:].ravel()
+    first = np.column_stack([np.full(s - 1, q * s), grid[0, :-1], grid[0, 1:]])
+    last = np.column_stack([np.full(s - 1, q * s + 1), grid[-1, 1:], grid[-1, :-1]])
+    faces = np.concatenate([np.column_stack([a, c, b]), np.column_stack([b, c, d]), first, last])
+    vertices = np.concatenate([rows.reshape(-1, 3), [start], [end]])
+    return vertices, faces.astype(np.intp)
