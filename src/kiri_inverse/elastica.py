@@ -183,8 +183,14 @@ def _residual_rms(coords: Array, chord: float, k: float) -> float:
     """RMS distance of curve points (in plane coordinates) from an elastica of given chord."""
     _, y, w = ribbon(chord / float(chord_ratio(k)), k, FIT_SAMPLES)
     curve = np.column_stack([y, w, np.zeros_like(y)])
-    distance, _ = cKDTree(curve).query(coords)
-    return float(np.sqrt(np.mean(distance**2)))
+    _, nearest = cKDTree(curve).query(coords)
+    # Distance to the two segments either side of the nearest sample.
+    best = np.full(len(coords), np.inf)
+    for first in (np.maximum(nearest - 1, 0), np.minimum(nearest, len(curve) - 2)):
+        a, d = curve[first], curve[first + 1] - curve[first]
+        t = np.clip(((coords - a) * d).sum(axis=1) / (d * d).sum(axis=1), 0.0, 1.0)
+        best = np.minimum(best, np.linalg.norm(coords - a - t[:, None] * d, axis=1))
+    return float(np.sqrt(np.mean(best**2)))
 
 
 def fit_elastica(points: Array) -> ElasticaFit:

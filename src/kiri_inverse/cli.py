@@ -1,0 +1,177 @@
+"""The command line: a thin layer over :func:`kiri_inverse.design`.
+
+    kiri-inverse TARGET [-o OUT.dxf] [--report R.json] [--predicted P.stl] [options]
+
+Every error is one line on stderr and a non-zero exit code (``errors.EXIT_CODES``);
+``--debug`` shows the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from . import __version__
+from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
+
+__all__ = ["main"]
+
+PROG = "kiri-inverse"
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{PROG}: error: {message} (see {PROG} --help)\n")
+
+
+def _length(option: str):  # noqa: ANN202 - argparse type factory
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not a number") from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"{option}: must be a positive length in mm, not {text}")
+        return value
+
+    return parse
+
+
+def _finite(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``kiri-inverse``."""
+    parser = _Parser(
+        prog=PROG,
+        description=(
+            "Design a kirigami sheet that, stretched uniaxially, pops up into TARGET "
+            "(Hong et al., Nat. Commun. 13, 530, 2022). Writes a laser-cut DXF and "
+            "prints a summary."
+        ),
+    )
+    parser.add_argument("target", metavar="TARGET", help="target surface: STL, OBJ, PLY or OFF")
+    parser.add_argument(
+        "-o", "--output", metavar="OUT.dxf", help="DXF to write (default: TARGET's name with .dxf, here)"
+    )
+    parser.add_argument("--report", metavar="FILE.json", help="also write the design as JSON")
+    parser.add_argument(
+        "--predicted", metavar="FILE", help="also write the predicted surface (.stl or .ply)"
+    )
+    parser.add_argument(
+        "--ribbon-width",
+        type=_length("--ribbon-width"),
+        default=RIBBON_WIDTH,
+        metavar="MM",
+        help=f"pitch of the parallel cuts (default {RIBBON_WIDTH} mm)",
+    )
+    parser.add_argument(
+        "--boundary-width",
+        type=_length("--boundary-width"),
+        default=BOUNDARY_WIDTH,
+        metavar="MM",
+        help=f"width of the continuous boundary ribbon (default {BOUNDARY_WIDTH} mm)",
+    )
+    parser.add_argument(
+        "--station",
+        type=_finite,
+        metavar="X",
+        help="x of the representative geodesic, mm from the target's centre along the "
+        "stretch axis (default: where the outline is widest)",
+    )
+    parser.add_argument(
+        "--stretch-axis",
+        metavar="AXIS",
+        help="stretch direction in the file's coordinates: x, y, z, -x, ... or 'X,Y,Z' "
+        "(default: the principal axis of the target's boundary)",
+    )
+    parser.add_argument(
+        "--units", choices=list(UNITS), default="mm", help="unit of the target file (default mm)"
+    )
+    parser.add_argument(
+        "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
+    )
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    return parser
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .pipeline import design
+    from .errors import OptionError
+    from .files import MESH_FORMATS, check_output_path
+    from .orient import parse_axis
+
+    output = args.output or f"{Path(args.target).stem}.dxf"
+    outputs = [(output, "--output"), (args.report, "--report"), (args.predicted, "--predicted")]
+    for path, option in outputs:
+        if path is not None:
+            check_output_path(path, option)
+    if args.predicted is not None:
+        if Path(args.predicted).suffix.lower() not in MESH_FORMATS:
+            raise OptionError(f"--predicted: {args.predicted} must end in {' or '.join(MESH_FORMATS)}")
+        if args.no_check:
+            raise OptionError("--predicted needs the forward check; drop --no-check")
+    axis = None if args.stretch_axis is None else parse_axis(args.stretch_axis)
+    result = design(
+        args.target,
+        ribbon_width=args.ribbon_width,
+        boundary_width=args.boundary_width,
+        station=args.station,
+        units=args.units,
+        stretch_axis=axis,
+        check=not args.no_check,
+    )
+    result.write_dxf(output)
+    if args.report is not None:
+        result.write_report(args.report)
+    if args.predicted is not None:
+        result.write_predicted(args.predicted)
+    if not args.quiet:
+        print(result.summary())  # noqa: T201 - the CLI's output
+        written = [path for path, _ in outputs if path is not None]
+        print(f"wrote       {', '.join(written)}")  # noqa: T201
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    args = build_parser().parse_args(argv)
+    from .errors import EXIT_CODES, KiriError
+
+    try:
+        return _run(args)
+    except KiriError as error:
+        if args.debug:
+            raise
+        print(f"{PROG}: error: {error}", file=sys.stderr)  # noqa: T201
+        return next((code for kind, code in EXIT_CODES.items() if isinstance(error, kind)), 1)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted; no output was left half-written", file=sys.stderr)  # noqa: T201
+        return 130
+    except Exception as error:  # noqa: BLE001 - last resort: one line, not a traceback
+        if args.debug:
+            raise
+        print(
+            f"{PROG}: internal error: {type(error).__name__}: {error} (run with --debug for details)",
+            file=sys.stderr,
+        )  # noqa: T201
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
