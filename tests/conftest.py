@@ -51,7 +51,7 @@ def read_dxf_checked(path, expected_cuts: int):
     lines = msp.query("LINE[layer=='CUTS']")
     assert len(lines) == expected_cuts
     assert len(msp.query("*[layer=='CUTS']")) == expected_cuts
-    cuts = np.array([[line.dxf.start[:2], line.dxf.end[:2]] for line in lines])
+    cuts = np.array([[tuple(line.dxf.start)[:2], tuple(line.dxf.end)[:2]] for line in lines])
     # Parallel to DXF Y, inside the outline.
     np.testing.assert_allclose(cuts[:, 0, 0], cuts[:, 1, 0], atol=1e-9)
     sheet = Polygon(outline)

@@ -30,24 +30,22 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{PROG}: error: {message} (see {PROG} --help)\n")
 
 
-def _length(option: str):  # noqa: ANN202 - argparse type factory
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{option}: {text!r} is not a number") from None
-        if not (math.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"{option}: must be a positive length in mm, not {text}")
-        return value
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
-    return parse
+
+def _length(text: str) -> float:
+    value = _number(text)
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive length in mm, not {text}")
+    return value
 
 
 def _finite(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
     return value
@@ -73,14 +71,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--ribbon-width",
-        type=_length("--ribbon-width"),
+        type=_length,
         default=RIBBON_WIDTH,
         metavar="MM",
         help=f"pitch of the parallel cuts (default {RIBBON_WIDTH} mm)",
     )
     parser.add_argument(
         "--boundary-width",
-        type=_length("--boundary-width"),
+        type=_length,
         default=BOUNDARY_WIDTH,
         metavar="MM",
         help=f"width of the continuous boundary ribbon (default {BOUNDARY_WIDTH} mm)",
@@ -150,7 +148,10 @@ def _run(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as stop:  # --help, --version, or a usage error already printed
+        return int(stop.code or 0)
     from .errors import EXIT_CODES, KiriError
 
     try:

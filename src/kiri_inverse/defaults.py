@@ -9,6 +9,7 @@ __all__ = [
     "BOUNDARY_WIDTH",
     "CHECK_SAMPLES",
     "CHECK_SEED",
+    "FLAT_TOLERANCE",
     "FIT_SAMPLES",
     "RIBBON_SAMPLES",
     "RIBBON_WIDTH",
@@ -27,5 +28,7 @@ FIT_SAMPLES = 2001
 CHECK_SAMPLES = 20000
 #: Seed of those samples, so that a check is repeatable.
 CHECK_SEED = 0
+#: A geodesic less than this much longer than its chord (relative) means a flat target.
+FLAT_TOLERANCE = 1e-6
 #: Millimetres per unit of the target file.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}

@@ -23,12 +23,13 @@ from scipy.optimize import brentq, minimize_scalar
 from scipy.spatial import cKDTree
 from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
 
-from .defaults import FIT_SAMPLES
+from .defaults import FIT_SAMPLES, FLAT_TOLERANCE
 from .errors import InfeasibleError
 
 __all__ = [
     "ElasticaFit",
     "bending_energy",
+    "check_not_flat",
     "chord_ratio",
     "ellipeinc",
     "end_angle",
@@ -163,6 +164,21 @@ class ElasticaFit:
     fit_rms: float
 
 
+def check_not_flat(length: float, chord: float) -> None:
+    """Refuse a geodesic that is no longer than its chord (within ``FLAT_TOLERANCE``).
+
+    Raises
+    ------
+    InfeasibleError
+        The target is flat at the geodesic: no ribbon buckles into it.
+    """
+    if not length > chord * (1.0 + FLAT_TOLERANCE):
+        raise InfeasibleError(
+            f"the geodesic ({length:.4f} mm) is no longer than its chord ({chord:.4f} mm): "
+            "the target is flat there and no ribbon buckles into it"
+        )
+
+
 def _plane_coordinates(points: Array) -> Array:
     """Coordinates ``(along the chord from its midpoint, off the chord)`` of a curve.
 
@@ -204,12 +220,8 @@ def fit_elastica(points: Array) -> ElasticaFit:
     points = np.asarray(points, dtype=float)
     length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
     chord = float(np.linalg.norm(points[-1] - points[0]))
+    check_not_flat(length, chord)
     ratio = chord / length
-    if ratio >= 1.0 - 1e-9:
-        raise InfeasibleError(
-            f"the geodesic ({length:.4f} mm) is no longer than its chord ({chord:.4f} mm): "
-            "the target is flat there and no ribbon buckles into it"
-        )
     k = modulus_from_chord_ratio(ratio)
     coords = _plane_coordinates(points)
     top = max_modulus() - 1e-6

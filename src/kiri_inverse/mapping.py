@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .elastica import check_not_flat
 from .errors import InfeasibleError
 from .geometry import perimeter, perimeter_preserving_scale
 
@@ -52,11 +53,7 @@ def map_eq4(boundary: Array, geodesic_length: float, chord: float) -> Precursor:
         ``eta_x`` in ``(0, 1]`` keeps the perimeter (stretching the outline across
         by ``eta_y`` alone already makes it longer than Gamma).
     """
-    if not geodesic_length > chord * (1.0 + 1e-9):
-        raise InfeasibleError(
-            f"the geodesic ({geodesic_length:.4f} mm) is no longer than its chord "
-            f"({chord:.4f} mm): the target is flat at that station"
-        )
+    check_not_flat(geodesic_length, chord)
     eta_y = geodesic_length / chord
     eta_x = perimeter_preserving_scale(boundary, eta_y, fixed_axis=1)
     if not 0.0 < eta_x <= 1.0 + 1e-12:
