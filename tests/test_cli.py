@@ -84,6 +84,27 @@ def _bad_inputs(tmp_path):
     trimesh.creation.icosphere().export(closed)
     flat = tmp_path / "flat.stl"
     write_mesh(*shapes.dome(*shapes.teardrop_half_width(), height_ratio=0.0), flat)
+    vertices, faces = shapes.dome(*shapes.teardrop_half_width(), stations=60, around=24)
+    nan = tmp_path / "nan.obj"
+    broken = vertices.copy()
+    broken[100] = np.nan
+    trimesh.Trimesh(broken, faces, process=False).export(nan)
+    fin = tmp_path / "fin.ply"
+    edge = faces[500][:2]
+    trimesh.Trimesh(
+        np.vstack([vertices, vertices[edge].mean(axis=0) + [0, 0, 5]]),
+        np.vstack([faces, [[edge[0], edge[1], len(vertices)]]]),
+        process=False,
+    ).export(fin)
+    holes = tmp_path / "holes.stl"
+    # A hole: every face around one inner vertex removed.
+    write_mesh(vertices, faces[~(faces == 30 * 25 + 12).any(axis=1)], holes)
+    pieces = tmp_path / "pieces.stl"
+    write_mesh(np.vstack([vertices, vertices + [100, 0, 0]]), np.vstack([faces, faces + len(vertices)]), pieces)
+    skew = tmp_path / "skew.stl"
+    write_mesh(vertices + np.outer(vertices[:, 0], [0, 0.2, 0]), faces, skew)
+    existing = tmp_path / "existing.json"
+    existing.write_text("{}")
     return [
         ([str(tmp_path / "missing.stl")], 3, "missing.stl: no such file"),
         ([str(tmp_path)], 3, "not a file"),
@@ -91,7 +112,16 @@ def _bad_inputs(tmp_path):
         ([str(text)], 3, "text.stl:"),
         ([str(truncated)], 3, "truncated.stl:"),
         ([str(unknown)], 3, "unknown format '.xyz'"),
-        ([str(closed)], 3, "closed.stl: the mesh is closed"),
+        ([str(closed)], 6, "closed.stl: the outline is nearly round"),
+        ([str(nan)], 6, "nan.obj: 1 vertices have NaN or infinite coordinates"),
+        ([str(fin)], 6, "fin.ply: 1 edges are shared by more than two faces (non-manifold)"),
+        ([str(holes)], 6, "holes.stl: the mesh has 2 boundary loops"),
+        ([str(pieces), "--strict"], 6, "pieces.stl: the mesh is in 2 separate pieces"),
+        ([str(skew)], 6, "skew.stl: the target is not mirror-symmetric about its xz plane"),
+        ([DROPLET, "--report", str(existing), "--no-clobber"], 5, "exists already (--no-clobber)"),
+        ([DROPLET, "--scale", "-2"], 2, "--scale: must be a positive length"),
+        ([DROPLET, "--length", "0"], 2, "--length: must be a positive length"),
+        ([DROPLET, "--cut-plane", "q"], 2, "--cut-plane: 'q' is not an axis"),
         ([str(flat)], 4, "no longer than its chord"),
         ([DROPLET, "--ribbon-width", "-1"], 2, "--ribbon-width: must be a positive length"),
         ([DROPLET, "--boundary-width", "nan"], 2, "--boundary-width: must be a positive length"),

@@ -59,7 +59,10 @@ def test_frame_of_a_target_anywhere_in_space(droplet_mesh):
 def test_stretch_axis_overrides_the_principal_axis(droplet_mesh):
     vertices, faces = droplet_mesh
     default = ki.design((vertices, faces), check=False)
-    across = ki.design((vertices, faces), stretch_axis=[0.0, 1.0, 0.0], check=False)
+    # The droplet is not mirror-symmetric about the plane across it: that takes --force.
+    with pytest.raises(MeshError, match="not mirror-symmetric"):
+        ki.design((vertices, faces), stretch_axis=[0.0, 1.0, 0.0], check=False)
+    across = ki.design((vertices, faces), stretch_axis=[0.0, 1.0, 0.0], force=True, check=False)
     np.testing.assert_allclose(across.target.rotation[0], [0, 1, 0], atol=1e-12)
     # Stretched the other way, the sheet is designed across: its station is on the old y.
     assert across.pattern.size != pytest.approx(default.pattern.size)

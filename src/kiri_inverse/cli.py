@@ -100,6 +100,32 @@ def build_parser() -> argparse.ArgumentParser:
         "--units", choices=list(UNITS), default="mm", help="unit of the target file (default mm)"
     )
     parser.add_argument(
+        "--scale", type=_length, default=1.0, metavar="F", help="multiply the target's size by F"
+    )
+    parser.add_argument(
+        "--length",
+        type=_length,
+        metavar="MM",
+        help="scale the design so that the flat sheet is MM long along the stretch axis",
+    )
+    parser.add_argument(
+        "--cut-plane",
+        metavar="AXIS",
+        help="for a closed target: normal of the plane through its centroid it is cut by, "
+        "pointing to the half to keep (default: its thinnest axis, towards +z)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="design even when the stretch axis is ambiguous or the target is not mirror-symmetric",
+    )
+    parser.add_argument(
+        "--strict", action="store_true", help="refuse a mesh in several pieces (default: use the largest)"
+    )
+    parser.add_argument(
+        "--no-clobber", action="store_true", help="refuse to overwrite an existing output file"
+    )
+    parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
     parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
@@ -118,20 +144,26 @@ def _run(args: argparse.Namespace) -> int:
     outputs = [(output, "--output"), (args.report, "--report"), (args.predicted, "--predicted")]
     for path, option in outputs:
         if path is not None:
-            check_output_path(path, option)
+            check_output_path(path, option, no_clobber=args.no_clobber)
     if args.predicted is not None:
         if Path(args.predicted).suffix.lower() not in MESH_FORMATS:
             raise OptionError(f"--predicted: {args.predicted} must end in {' or '.join(MESH_FORMATS)}")
         if args.no_check:
             raise OptionError("--predicted needs the forward check; drop --no-check")
     axis = None if args.stretch_axis is None else parse_axis(args.stretch_axis)
+    cut = None if args.cut_plane is None else parse_axis(args.cut_plane, "--cut-plane")
     result = design(
         args.target,
         ribbon_width=args.ribbon_width,
         boundary_width=args.boundary_width,
         station=args.station,
         units=args.units,
+        scale=args.scale,
+        sheet_length=args.length,
         stretch_axis=axis,
+        cut_plane=cut,
+        force=args.force,
+        strict=args.strict,
         check=not args.no_check,
     )
     result.write_dxf(output)

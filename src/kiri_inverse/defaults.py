@@ -13,6 +13,8 @@ __all__ = [
     "FIT_SAMPLES",
     "RIBBON_SAMPLES",
     "RIBBON_WIDTH",
+    "ROUNDNESS",
+    "SYMMETRY_TOLERANCE",
     "UNITS",
 ]
 
@@ -30,5 +32,10 @@ CHECK_SAMPLES = 20000
 CHECK_SEED = 0
 #: A geodesic less than this much longer than its chord (relative) means a flat target.
 FLAT_TOLERANCE = 1e-6
+#: An outline whose second principal spread is above this share of the first is round:
+#: its stretch axis is ambiguous.
+ROUNDNESS = 0.95
+#: Largest stray of the outline's mid-line from y = 0, as a share of its length.
+SYMMETRY_TOLERANCE = 0.01
 #: Millimetres per unit of the target file.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}

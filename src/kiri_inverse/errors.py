@@ -14,6 +14,7 @@ __all__ = [
     "MeshError",
     "OptionError",
     "OutputError",
+    "TargetFileError",
 ]
 
 
@@ -29,6 +30,10 @@ class MeshError(KiriError, ValueError):
     """The target file or mesh cannot be read or used as a target."""
 
 
+class TargetFileError(MeshError):
+    """The target file is missing, empty, of an unknown format or cannot be parsed."""
+
+
 class InfeasibleError(KiriError, ValueError):
     """The target cannot be reached by elastica ribbons (Eq. 4 has no solution)."""
 
@@ -38,9 +43,11 @@ class OutputError(KiriError, OSError):
 
 
 #: Exit code of the CLI for each error kind (1 is an unexpected failure).
+#: The first matching kind wins, so subclasses come before their bases.
 EXIT_CODES: dict[type[KiriError], int] = {
     OptionError: 2,
-    MeshError: 3,
+    TargetFileError: 3,
     InfeasibleError: 4,
     OutputError: 5,
+    MeshError: 6,
 }

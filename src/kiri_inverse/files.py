@@ -24,17 +24,20 @@ __all__ = ["atomic_write", "check_output_path", "write_json", "write_mesh"]
 MESH_FORMATS = (".stl", ".ply")
 
 
-def check_output_path(path: str | os.PathLike[str], option: str) -> Path:
+def check_output_path(path: str | os.PathLike[str], option: str, no_clobber: bool = False) -> Path:
     """Check that an output can be written at ``path``, before any work is done.
 
     Raises
     ------
     OutputError
-        The path is a directory, or its folder does not exist or is not writable.
+        The path is a directory, its folder does not exist or is not writable, or
+        (with ``no_clobber``) the file exists already.
     """
     path = Path(path)
     if path.is_dir():
         raise OutputError(f"{option}: {path} is a directory, not a file")
+    if no_clobber and path.exists():
+        raise OutputError(f"{option}: {path} exists already (--no-clobber)")
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise OutputError(f"{option}: the folder {folder} does not exist")

@@ -13,6 +13,7 @@ from scipy.optimize import brentq
 __all__ = [
     "boundary_loops",
     "chords",
+    "edge_counts",
     "crossings",
     "perimeter",
     "perimeter_preserving_scale",
@@ -139,34 +140,42 @@ def sample_surface(
     return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
 
 
+def edge_counts(faces: npt.NDArray[np.intp]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """The distinct undirected edges of a triangle mesh ``(e, 2)`` and how many faces hold each."""
+    edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    return unique, counts
+
+
 def boundary_loops(faces: npt.NDArray[np.intp]) -> list[npt.NDArray[np.intp]]:
     """The boundary loops of a triangle mesh, each an ordered array of vertex indices.
 
-    A boundary edge belongs to one face only. Each loop follows the boundary edges
-    in the direction the faces give them. A vertex where several loops touch
-    (a pinched boundary) makes the walk ambiguous; the loops are then still
-    closed but the pinch is split arbitrarily.
+    A boundary edge belongs to one face only. Loops are walked along the boundary
+    edges whatever the faces' winding; a vertex where the boundary pinches (more than
+    two boundary edges) ends a walk, so such a boundary comes back in pieces.
     """
-    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    key = np.sort(edges, axis=1)
-    _, inverse, counts = np.unique(key, axis=0, return_inverse=True, return_counts=True)
-    boundary = edges[counts[inverse.ravel()] == 1]
+    edges, counts = edge_counts(faces)
+    boundary = edges[counts == 1]
     if len(boundary) == 0:
         return []
-    successor: dict[int, int] = {}
-    for start, end in boundary.tolist():
-        successor.setdefault(start, end)
+    neighbours: dict[int, list[int]] = {}
+    for a, b in boundary.tolist():
+        neighbours.setdefault(a, []).append(b)
+        neighbours.setdefault(b, []).append(a)
     loops = []
-    unvisited = set(successor)
+    unvisited = set(neighbours)
     while unvisited:
         start = min(unvisited)
         loop = [start]
         unvisited.discard(start)
-        node = successor[start]
-        while node != start and node in unvisited:
+        node = start
+        while True:
+            following = [n for n in neighbours[node] if n in unvisited]
+            if len(neighbours[node]) != 2 or not following:
+                break
+            node = following[0]
             loop.append(node)
             unvisited.discard(node)
-            node = successor[node]
         loops.append(np.asarray(loop, dtype=np.intp))
     return loops
 

@@ -16,7 +16,8 @@ import numpy as np
 import numpy.typing as npt
 
 from .defaults import UNITS
-from .errors import MeshError, OptionError
+from .errors import MeshError, OptionError, TargetFileError
+from .geometry import edge_counts
 
 __all__ = ["FORMATS", "Mesh", "load_mesh", "mesh_from_arrays"]
 
@@ -34,37 +35,65 @@ class Mesh:
     faces : (m, 3) int
     source : str
         Where it came from (a path, or ``"<arrays>"``).
+    scale : float
+        Millimetres per unit of the source's coordinates.
     repairs : dict
-        What cleaning changed: ``merged_vertices``, ``removed_faces``.
+        What cleaning changed: ``merged_vertices``, ``removed_faces`` (degenerate or
+        duplicate), ``dropped_pieces`` and ``dropped_piece_faces`` (pieces other than
+        the largest).
     """
 
     vertices: npt.NDArray[np.float64]
     faces: npt.NDArray[np.intp]
     source: str
     repairs: dict[str, int]
+    scale: float = 1.0
 
 
-def _units_scale(units: str) -> float:
-    try:
-        return UNITS[units]
-    except KeyError:
-        raise OptionError(
-            f"--units: unknown unit {units!r}; must be one of {', '.join(UNITS)}"
-        ) from None
+def _units_scale(units: str, scale: float = 1.0) -> float:
+    if units not in UNITS:
+        raise OptionError(f"--units: unknown unit {units!r}; must be one of {', '.join(UNITS)}")
+    if not (np.isfinite(scale) and scale > 0):
+        raise OptionError(f"--scale: must be a positive number, not {scale}")
+    return UNITS[units] * scale
+
+
+def _largest_component(faces: npt.NDArray[np.intp], n_vertices: int) -> tuple[npt.NDArray[np.bool_], int]:
+    """Faces of the largest edge-connected piece of a mesh, and the number of pieces."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]]])
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n_vertices,) * 2)
+    _, label = connected_components(graph, directed=False)
+    face_label = label[faces[:, 0]]
+    used, sizes = np.unique(face_label, return_counts=True)
+    return face_label == used[np.argmax(sizes)], len(used)
 
 
 def mesh_from_arrays(
-    vertices: npt.ArrayLike, faces: npt.ArrayLike, units: str = "mm", source: str = "<arrays>"
+    vertices: npt.ArrayLike,
+    faces: npt.ArrayLike,
+    units: str = "mm",
+    source: str = "<arrays>",
+    scale: float = 1.0,
+    strict: bool = False,
 ) -> Mesh:
     """Check and clean a mesh given as arrays; scale it to millimetres.
+
+    Cleaning merges duplicate vertices, removes degenerate and duplicate faces and,
+    when the mesh is in several pieces, keeps the largest (``strict`` refuses instead).
+    What was changed is recorded in ``Mesh.repairs``.
 
     Raises
     ------
     MeshError
-        No faces, faces that are not triangles or index missing vertices, or
-        coordinates that are not finite.
+        No faces, faces that are not triangles or index missing vertices, coordinates
+        that are not finite, or (with ``strict``) several pieces.
+    OptionError
+        An unknown ``units`` or a scale that is not positive.
     """
-    scale = _units_scale(units)
+    factor = _units_scale(units, scale)
     vertices = np.asarray(vertices, dtype=float)
     faces = np.asarray(faces)
     if faces.size == 0 or vertices.size == 0:
@@ -87,56 +116,85 @@ def mesh_from_arrays(
         )
     import trimesh
 
-    mesh = trimesh.Trimesh(vertices * scale, faces, process=False, validate=False)
+    mesh = trimesh.Trimesh(vertices * factor, faces, process=False, validate=False)
     n_vertices, n_faces = len(mesh.vertices), len(mesh.faces)
     mesh.merge_vertices()
+    merged = n_vertices - len(mesh.vertices)
     mesh.update_faces(mesh.nondegenerate_faces() & mesh.unique_faces())
-    mesh.remove_unreferenced_vertices()
     if len(mesh.faces) == 0:
         raise MeshError(f"{source}: every face of the mesh is degenerate")
+    _, counts = edge_counts(np.asarray(mesh.faces))
+    if (counts > 2).any():
+        raise MeshError(
+            f"{source}: {int((counts > 2).sum())} edges are shared by more than two faces "
+            "(non-manifold); the geodesic needs a manifold surface"
+        )
+    fixed_winding = 0
+    if not mesh.is_winding_consistent:
+        trimesh.repair.fix_winding(mesh)
+        fixed_winding = 1
+    cleaned = len(mesh.faces)
+    keep, pieces = _largest_component(np.asarray(mesh.faces), len(mesh.vertices))
+    if pieces > 1:
+        if strict:
+            raise MeshError(
+                f"{source}: the mesh is in {pieces} separate pieces (--strict refuses; without it "
+                "the largest is used)"
+            )
+        mesh.update_faces(keep)
+    mesh.remove_unreferenced_vertices()
     return Mesh(
         vertices=np.asarray(mesh.vertices, dtype=float),
         faces=np.asarray(mesh.faces, dtype=np.intp),
         source=source,
         repairs={
-            "merged_vertices": n_vertices - len(mesh.vertices),
-            "removed_faces": n_faces - len(mesh.faces),
+            "merged_vertices": merged,
+            "removed_faces": n_faces - cleaned,
+            "dropped_pieces": pieces - 1,
+            "dropped_piece_faces": cleaned - len(mesh.faces),
+            "fixed_winding": fixed_winding,
         },
+        scale=factor,
     )
 
 
-def load_mesh(path: str | os.PathLike[str], units: str = "mm") -> Mesh:
+def load_mesh(
+    path: str | os.PathLike[str], units: str = "mm", scale: float = 1.0, strict: bool = False
+) -> Mesh:
     """Read a target mesh (STL, OBJ, PLY or OFF) into millimetres.
 
     Raises
     ------
+    TargetFileError
+        The file is missing, not a file, empty, of an unknown format, or no mesh can
+        be read from it.
     MeshError
-        The file is missing, not a file, of an unknown format, unreadable, or its
-        mesh is empty or broken.
+        Its mesh cannot be used (see :func:`mesh_from_arrays`).
     OptionError
-        ``units`` is not one of ``defaults.UNITS``.
+        ``units`` is not one of ``defaults.UNITS``, or ``scale`` is not positive.
     """
     path = Path(path)
-    _units_scale(units)
+    _units_scale(units, scale)
     if not path.exists():
-        raise MeshError(f"{path}: no such file")
+        raise TargetFileError(f"{path}: no such file")
     if not path.is_file():
-        raise MeshError(f"{path}: not a file")
+        raise TargetFileError(f"{path}: not a file")
     suffix = path.suffix.lower()
     if suffix not in FORMATS:
-        raise MeshError(
+        raise TargetFileError(
             f"{path}: unknown format {suffix or '(no suffix)'!r}; must be one of {', '.join(FORMATS)}"
         )
     if path.stat().st_size == 0:
-        raise MeshError(f"{path}: the file is empty")
+        raise TargetFileError(f"{path}: the file is empty")
     import trimesh
 
     try:
         loaded = trimesh.load(path, file_type=suffix[1:], process=False, force="mesh")
     except Exception as error:  # trimesh raises many kinds for a broken file
-        raise MeshError(f"{path}: cannot be read as {suffix[1:].upper()} ({error})") from None
+        message = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise TargetFileError(f"{path}: cannot be read as {suffix[1:].upper()} ({message})") from None
     faces = getattr(loaded, "faces", None)
     vertices = getattr(loaded, "vertices", None)
     if faces is None or vertices is None or len(faces) == 0:
-        raise MeshError(f"{path}: no triangles could be read from the file (empty or broken)")
-    return mesh_from_arrays(vertices, faces, units=units, source=str(path))
+        raise TargetFileError(f"{path}: no triangles could be read from the file (empty or broken)")
+    return mesh_from_arrays(vertices, faces, units=units, source=str(path), scale=scale, strict=strict)

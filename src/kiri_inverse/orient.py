@@ -19,11 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .defaults import ROUNDNESS, SYMMETRY_TOLERANCE
 from .errors import MeshError, OptionError
-from .geometry import boundary_loops, signed_area
+from .geometry import boundary_loops, chords, signed_area
 from .load import Mesh
 
-__all__ = ["Target", "orient", "parse_axis"]
+__all__ = ["Target", "mirror_asymmetry", "orient", "parse_axis"]
 
 Array = npt.NDArray[np.float64]
 
@@ -44,9 +45,13 @@ class Target:
     rotation : (3, 3) float
         Rows are the frame's x, y and z axes in the file's coordinates.
     origin : (3,) float
-        The frame's origin in the file's coordinates (mm).
+        The frame's origin in the file's coordinates, scaled to mm.
     source : str
     repairs : dict
+    asymmetry : float
+        How far (mm) the outline's mid-line strays from y = 0 (see :func:`mirror_asymmetry`).
+    scale : float
+        Millimetres per unit of the file's coordinates.
     """
 
     vertices: Array
@@ -56,6 +61,8 @@ class Target:
     origin: Array
     source: str
     repairs: dict[str, int]
+    asymmetry: float
+    scale: float
 
     @property
     def boundary(self) -> Array:
@@ -69,12 +76,12 @@ class Target:
         return float(x.max() - x.min())
 
     def to_file_frame(self, points: Array) -> Array:
-        """Map design-frame points ``(n, 3)`` back to the file's coordinates."""
-        return points @ self.rotation + self.origin
+        """Map design-frame points ``(n, 3)`` (mm) back to the file's coordinates and units."""
+        return (points @ self.rotation + self.origin) / self.scale
 
 
-def parse_axis(text: str) -> Array:
-    """Parse ``--stretch-axis``: ``x``, ``-y`` or three numbers ``"1,0,0"``."""
+def parse_axis(text: str, option: str = "--stretch-axis") -> Array:
+    """Parse an axis option: ``x``, ``-y`` or three numbers ``"1,0,0"``."""
     raw = text.strip().lower()
     sign = -1.0 if raw.startswith("-") and raw[1:] in _AXES else 1.0
     if raw.lstrip("+-") in _AXES:
@@ -85,18 +92,30 @@ def parse_axis(text: str) -> Array:
         vector = np.array([])
     if vector.shape != (3,) or not np.isfinite(vector).all() or np.linalg.norm(vector) == 0:
         raise OptionError(
-            f"--stretch-axis: {text!r} is not an axis; give x, y, z (with a sign) or three numbers"
+            f"{option}: {text!r} is not an axis; give x, y, z (with a sign) or three numbers"
         )
     return np.asarray(vector / np.linalg.norm(vector))
 
 
-def orient(mesh: Mesh, stretch_axis: npt.ArrayLike | None = None) -> Target:
+def orient(
+    mesh: Mesh,
+    stretch_axis: npt.ArrayLike | None = None,
+    force: bool = False,
+    symmetry_tolerance: float = SYMMETRY_TOLERANCE,
+) -> Target:
     """Find the design frame of a target and express the target in it.
+
+    The frame is refused, unless ``force``, when it cannot be trusted: when the
+    outline is so round that its principal axis is ambiguous (and no
+    ``stretch_axis`` is given), or when the outline is not mirror-symmetric about
+    the xz plane: its mid-line (halfway between its two sides) strays from y = 0 by
+    more than ``symmetry_tolerance`` times its length.
 
     Raises
     ------
     MeshError
-        The mesh has no open boundary, or more than one boundary loop.
+        The mesh has no open boundary, more than one boundary loop, an ambiguous
+        stretch axis or an asymmetric outline.
     OptionError
         ``stretch_axis`` lies along the boundary plane's normal.
     """
@@ -120,6 +139,13 @@ def orient(mesh: Mesh, stretch_axis: npt.ArrayLike | None = None) -> Target:
     if np.mean((mesh.vertices - centre) @ normal) < 0:
         normal = -normal
     if stretch_axis is None:
+        spread = np.linalg.svd((ring - centre) - np.outer((ring - centre) @ normal, normal), compute_uv=False)
+        if spread[1] > ROUNDNESS * spread[0] and not force:
+            raise MeshError(
+                f"{mesh.source}: the outline is nearly round (its principal spreads differ by "
+                f"{100 * (1 - spread[1] / spread[0]):.1f} %), so the stretch axis is ambiguous; "
+                "give --stretch-axis (or --force)"
+            )
         axis = vt[0] - (vt[0] @ normal) * normal
     else:
         given = np.asarray(stretch_axis, dtype=float)
@@ -140,6 +166,15 @@ def orient(mesh: Mesh, stretch_axis: npt.ArrayLike | None = None) -> Target:
     vertices = (mesh.vertices - origin) @ rotation.T
     if signed_area(vertices[loop, :2]) < 0:
         loop = loop[::-1].copy()
+    boundary = vertices[loop, :2]
+    asymmetry = mirror_asymmetry(boundary)
+    length = float(np.ptp(boundary[:, 0]))
+    if asymmetry > symmetry_tolerance * length and not force:
+        raise MeshError(
+            f"{mesh.source}: the target is not mirror-symmetric about its xz plane: the outline's "
+            f"mid-line strays {asymmetry:.3f} mm from it ({100 * asymmetry / length:.2f} % of its "
+            f"length; the tolerance is {100 * symmetry_tolerance:g} %); use --force to design anyway"
+        )
     return Target(
         vertices=vertices,
         faces=mesh.faces,
@@ -148,7 +183,22 @@ def orient(mesh: Mesh, stretch_axis: npt.ArrayLike | None = None) -> Target:
         origin=origin,
         source=mesh.source,
         repairs=mesh.repairs,
+        asymmetry=asymmetry,
+        scale=mesh.scale,
     )
+
+
+def mirror_asymmetry(boundary: Array) -> float:
+    """Largest distance (mm) of an outline's mid-line from y = 0, over its length.
+
+    The mid-line is halfway between the outline's lowest and highest points at
+    each station x (1000 stations).
+    """
+    x = boundary[:, 0]
+    stations = np.linspace(x.min(), x.max(), 1002)[1:-1]
+    low, high = chords(boundary, stations)
+    middle = 0.5 * (low + high)
+    return float(np.nanmax(np.abs(middle))) if np.isfinite(middle).any() else 0.0
 
 
 def _centroid_x(loop: Array) -> float:

@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -17,7 +18,7 @@ import numpy.typing as npt
 
 from . import __version__
 from .check import Check, compare
-from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
+from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
 from .dxf import write_dxf
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
@@ -25,8 +26,10 @@ from .files import write_json, write_mesh
 from .forward import Predicted, forward
 from .load import Mesh, load_mesh, mesh_from_arrays
 from .mapping import Precursor, map_eq4
+from .errors import OptionError
 from .orient import Target, orient
 from .pattern import Pattern, make_pattern
+from .solid import open_surface
 
 __all__ = ["Design", "design"]
 
@@ -89,6 +92,7 @@ class Design:
             "kiri_inverse_version": __version__,
             "source": target.source,
             "units": self.units,
+            "scale": target.scale,
             "eta_x": self.eta_x,
             "eta_y": self.eta_y,
             "eps_re": self.eps_re,
@@ -108,6 +112,7 @@ class Design:
             "sheet_size_mm": [width, height],
             "target_length": target.length,
             "boundary_flatness": self.curves.boundary_flatness,
+            "asymmetry": target.asymmetry,
             "frame": {
                 "stretch_axis": target.rotation[0].tolist(),
                 "up": target.rotation[2].tolist(),
@@ -121,9 +126,18 @@ class Design:
     def summary(self) -> str:
         """A one-screen summary of the design."""
         width, height = self.pattern.size
+        target = self.target
+        axis, up = (", ".join(f"{v:.3f}" for v in row) for row in target.rotation[[0, 2]])
         lines = [
-            f"target      {self.target.source}  ({self.target.length:.2f} mm long, "
-            f"{len(self.target.faces)} faces)",
+            f"target      {target.source}  ({target.length:.2f} mm long, "
+            f"{len(target.faces)} faces, read in {self.units} x {target.scale / UNITS[self.units]:g})",
+            f"frame       stretch axis ({axis}), up ({up}) in the file; "
+            f"mirror asymmetry {target.asymmetry:.3f} mm",
+        ]
+        repairs = [f"{name.replace('_', ' ')} {count}" for name, count in target.repairs.items() if count]
+        if repairs:
+            lines.append(f"repaired    {', '.join(repairs)}")
+        lines += [
             f"geodesic    at x = {self.curves.station:.2f} mm: length {self.fit.length:.3f} mm, "
             f"chord {self.fit.chord:.3f} mm, k = {self.fit.k:.4f} (m = {self.fit.m:.4f})",
             f"elastica    free fit k = {self.fit.k_fit:.4f}, RMS {self.fit.fit_rms:.3f} mm",
@@ -163,14 +177,16 @@ class Design:
         write_mesh(self.predicted.vertices, self.predicted.faces, path)
 
 
-def _as_mesh(target: TargetLike, units: str) -> Mesh:
+def _as_mesh(target: TargetLike, units: str, scale: float, strict: bool) -> Mesh:
     if isinstance(target, Mesh):
         return target
     if isinstance(target, tuple):
-        return mesh_from_arrays(*target, units=units)
+        return mesh_from_arrays(*target, units=units, scale=scale, strict=strict)
     if hasattr(target, "vertices") and hasattr(target, "faces"):
-        return mesh_from_arrays(target.vertices, target.faces, units=units, source="<mesh>")
-    return load_mesh(target, units=units)
+        return mesh_from_arrays(
+            target.vertices, target.faces, units=units, scale=scale, strict=strict, source="<mesh>"
+        )
+    return load_mesh(target, units=units, scale=scale, strict=strict)
 
 
 def design(
@@ -180,7 +196,12 @@ def design(
     boundary_width: float = BOUNDARY_WIDTH,
     station: float | None = None,
     units: str = "mm",
+    scale: float = 1.0,
+    sheet_length: float | None = None,
     stretch_axis: npt.ArrayLike | None = None,
+    cut_plane: npt.ArrayLike | None = None,
+    force: bool = False,
+    strict: bool = False,
     check: bool = True,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
@@ -188,7 +209,8 @@ def design(
     Parameters
     ----------
     target : path, Mesh, (vertices, faces) or trimesh.Trimesh
-        The target surface: an open dome whose boundary is the sheet's outline.
+        The target surface: an open dome whose boundary is the sheet's outline, or a
+        closed solid, which is cut in half first (see :mod:`kiri_inverse.solid`).
     ribbon_width : float
         Pitch of the parallel cuts (mm).
     boundary_width : float
@@ -198,8 +220,20 @@ def design(
         representative geodesic; default where the boundary is widest.
     units : {"mm", "cm", "m", "in"}
         Unit of the target's coordinates.
+    scale : float
+        Extra factor on the target's coordinates (after ``units``).
+    sheet_length : float, optional
+        Scale the whole design so that the flat sheet is this long along the
+        stretch axis (mm); ``station`` is then taken at the final scale.
     stretch_axis : (3,) float, optional
         Stretch direction in the target's coordinates; default its principal axis.
+    cut_plane : (3,) float, optional
+        Normal of the plane a closed target is cut by, pointing to the half to keep.
+    force : bool
+        Design even when the stretch axis is ambiguous or the target is not
+        mirror-symmetric.
+    strict : bool
+        Refuse a mesh in several pieces instead of using the largest.
     check : bool
         Run the forward check (the predicted shape and its distance to the target).
 
@@ -209,8 +243,17 @@ def design(
         Its subclasses say what is wrong: ``MeshError`` (the target),
         ``OptionError`` (an argument), ``InfeasibleError`` (no sheet reaches it).
     """
-    mesh = _as_mesh(target, units)
-    oriented = orient(mesh, stretch_axis)
+    mesh = open_surface(_as_mesh(target, units, scale, strict), cut_plane, stretch_axis)
+    if sheet_length is not None:
+        if not (np.isfinite(sheet_length) and sheet_length > 0):
+            raise OptionError(f"--length: must be a positive length in mm, not {sheet_length}")
+        # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
+        first = orient(mesh, stretch_axis, force=force)
+        fit = fit_elastica(extract(first, None).geodesic)
+        eta_x = map_eq4(first.boundary, fit.length, fit.chord).eta_x
+        factor = sheet_length / (eta_x * first.length)
+        mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
+    oriented = orient(mesh, stretch_axis, force=force)
     curves = extract(oriented, station)
     fit = fit_elastica(curves.geodesic)
     precursor = map_eq4(curves.boundary, fit.length, fit.chord)
