@@ -111,7 +111,8 @@ def make_pattern(
     if len(cuts) < 2:
         raise InfeasibleError(
             f"at a ribbon width of {ribbon_width:g} mm no discrete ribbon fits inside the "
-            f"boundary ribbon ({len(cuts)} cut)"
+            f"boundary ribbon of a sheet of {np.ptp(boundary[:, 0]):.2f} x "
+            f"{np.ptp(boundary[:, 1]):.2f} mm"
         )
     return Pattern(
         boundary=boundary,
