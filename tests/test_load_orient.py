@@ -52,8 +52,11 @@ def test_frame_of_a_target_anywhere_in_space(droplet_mesh):
     # x: the stretch axis, the teardrop's round (fuller) end at +x; z: up to the dome.
     np.testing.assert_allclose(target.rotation[0], rotation[:, 0], atol=1e-9)
     np.testing.assert_allclose(target.rotation[2], rotation[:, 2], atol=1e-9)
-    np.testing.assert_allclose(target.vertices, vertices, atol=1e-9)
-    np.testing.assert_allclose(target.to_file_frame(target.vertices), moved, atol=1e-9)
+    from scipy.spatial import cKDTree
+
+    # The same points (cleaning may reorder them), back in the file's frame too.
+    assert cKDTree(vertices).query(target.vertices)[0].max() < 1e-9
+    assert cKDTree(moved).query(target.to_file_frame(target.vertices))[0].max() < 1e-9
 
 
 def test_stretch_axis_overrides_the_principal_axis(droplet_mesh):

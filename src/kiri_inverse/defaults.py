@@ -10,6 +10,8 @@ __all__ = [
     "CHECK_SAMPLES",
     "CHECK_SEED",
     "FLAT_TOLERANCE",
+    "GEODESIC_BAND",
+    "MERGE_TOLERANCE",
     "FIT_SAMPLES",
     "RIBBON_SAMPLES",
     "RIBBON_WIDTH",
@@ -37,5 +39,9 @@ FLAT_TOLERANCE = 1e-6
 ROUNDNESS = 0.95
 #: Largest stray of the outline's mid-line from y = 0, as a share of its length.
 SYMMETRY_TOLERANCE = 0.01
+#: Vertices on one point of a grid of this spacing (a share of the target's size) are one vertex.
+MERGE_TOLERANCE = 1e-9
+#: Half-width of the band of the target the geodesic is first solved on, over its length.
+GEODESIC_BAND = 0.1
 #: Millimetres per unit of the target file.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}

@@ -23,6 +23,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from .defaults import GEODESIC_BAND
 from .errors import MeshError, OptionError
 from .geometry import crossings, polyline_length, widths
 from .orient import Target
@@ -167,6 +168,8 @@ def geodesic(target: Target, station: float) -> Array:
     """G: the geodesic over the target between its two boundary points at ``x = station``.
 
     Returns the path ``(q, 3)`` from the point at the lowest y to the one at the highest.
+    The solver runs on a band of the mesh around the station (see
+    :func:`_banded_geodesic`), which keeps it fast on large meshes.
 
     Raises
     ------
@@ -190,16 +193,54 @@ def geodesic(target: Target, station: float) -> Array:
         edge = (int(loop[index]), int(loop[(index + 1) % len(loop)]))
         vertices, faces, vertex = _insert_boundary_vertex(vertices, faces, edge, float(position))
         ends.append(vertex)
+    return _banded_geodesic(vertices, faces, ends, station, target.length, target.source)
+
+
+def _banded_geodesic(
+    vertices: Array,
+    faces: npt.NDArray[np.intp],
+    ends: list[int],
+    station: float,
+    length: float,
+    source: str,
+) -> Array:
+    """The geodesic between two vertices, solved on a band of the mesh around ``x = station``.
+
+    Only the faces within ``GEODESIC_BAND`` times the target's length of the station
+    are handed to the solver. If the path comes nearer than half that to the band's
+    edge, or the solver fails on the band, the band is doubled, up to the whole mesh:
+    a path that keeps off the band's edge is a geodesic of the whole mesh too.
+    """
     import potpourri3d as pp3d
 
-    try:
-        solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
-        path = np.asarray(solver.find_geodesic_path(ends[0], ends[1]), dtype=float)
-    except Exception as error:  # the C++ solver reports a broken mesh as a RuntimeError
-        raise MeshError(f"{target.source}: the geodesic cannot be traced ({error})") from None
-    if len(path) < 2:
-        raise MeshError(f"{target.source}: the geodesic at x = {station:g} mm is empty")
-    return path
+    x = vertices[:, 0]
+    face_low = x[faces].min(axis=1)
+    face_high = x[faces].max(axis=1)
+    half = GEODESIC_BAND * length
+    while True:
+        whole = half >= length
+        inside = np.ones(len(faces), dtype=bool) if whole else (
+            (face_high > station - half) & (face_low < station + half)
+        )
+        kept = faces[inside]
+        used = np.zeros(len(vertices), dtype=bool)
+        used[kept.ravel()] = True
+        remap = np.cumsum(used) - 1
+        band = remap[kept]
+        start, end = remap[ends]
+        try:
+            solver = pp3d.EdgeFlipGeodesicSolver(vertices[used], band)
+            path = np.asarray(solver.find_geodesic_path(int(start), int(end)), dtype=float)
+        except Exception as error:  # the C++ solver reports a broken mesh as a RuntimeError
+            if whole:
+                raise MeshError(f"{source}: the geodesic cannot be traced ({error})") from None
+            path = None
+        if path is not None and len(path) >= 2:
+            if whole or np.abs(path[:, 0] - station).max() < 0.5 * half:
+                return path
+        elif whole:
+            raise MeshError(f"{source}: the geodesic at x = {station:g} mm is empty")
+        half *= 2.0
 
 
 def extract(target: Target, station: float | None = None) -> Curves:

@@ -6,6 +6,8 @@ repeated at the end.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import brentq
@@ -13,7 +15,10 @@ from scipy.optimize import brentq
 __all__ = [
     "boundary_loops",
     "chords",
-    "edge_counts",
+    "Topology",
+    "edge_topology",
+    "group_equal",
+    "merge_vertices",
     "crossings",
     "perimeter",
     "perimeter_preserving_scale",
@@ -140,22 +145,97 @@ def sample_surface(
     return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
 
 
-def edge_counts(faces: npt.NDArray[np.intp]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-    """The distinct undirected edges of a triangle mesh ``(e, 2)`` and how many faces hold each."""
-    edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    return unique, counts
+def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Group equal integer keys: ``(first, group)``.
+
+    ``first[g]`` is the index of one key of group ``g`` (groups in ascending key
+    order) and ``group[i]`` the group of key ``i``. A stable argsort: numpy's
+    ``unique`` with ``return_inverse`` is several times slower on large arrays.
+    """
+    order = np.argsort(keys, kind="stable")
+    ordered = keys[order]
+    start = np.ones(len(keys), dtype=bool)
+    start[1:] = ordered[1:] != ordered[:-1]
+    group = np.empty(len(keys), dtype=np.intp)
+    group[order] = np.cumsum(start) - 1
+    return order[start], group
 
 
-def boundary_loops(faces: npt.NDArray[np.intp]) -> list[npt.NDArray[np.intp]]:
+def merge_vertices(
+    vertices: Array, faces: npt.NDArray[np.intp], tolerance: float
+) -> tuple[Array, npt.NDArray[np.intp]]:
+    """Merge the vertices that share a point of a grid of spacing ``tolerance`` times the
+    mesh's size; drop unused vertices.
+
+    Each vertex's grid point is hashed into one 64-bit key and equal keys are found by
+    one sort; a hash collision (checked) falls back to sorting the grid points
+    themselves. Returns the merged vertices and the faces re-indexed into them.
+    """
+    used = np.zeros(len(vertices), dtype=bool)
+    used[faces.ravel()] = True
+    index = np.flatnonzero(used)
+    points = vertices[index]
+    spacing = tolerance * (float(np.ptp(points, axis=0).max()) or 1.0)
+    grid = np.round((points - points.min(axis=0)) / spacing).astype(np.uint64)
+    key = grid[:, 0] * np.uint64(0x9E3779B97F4A7C15) + grid[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
+    first, group = group_equal(key + grid[:, 2])
+    if not np.array_equal(grid[first[group]], grid):  # a collision: sort the points exactly
+        order = np.lexsort(grid.T[::-1])
+        start = np.ones(len(order), dtype=bool)
+        start[1:] = (grid[order[1:]] != grid[order[:-1]]).any(axis=1)
+        first = order[start]
+        group = np.empty(len(order), dtype=np.intp)
+        group[order] = np.cumsum(start) - 1
+    remap = np.full(len(vertices), -1, dtype=np.intp)
+    remap[index] = group
+    return points[first], remap[faces]
+
+
+class Topology(NamedTuple):
+    """Edges of a triangle mesh.
+
+    Attributes
+    ----------
+    edges : (e, 2) int
+        The distinct undirected edges, lower index first.
+    counts : (e,) int
+        How many faces hold each edge.
+    consistent : bool
+        Whether the faces' winding agrees: every edge held by two faces is run
+        once each way.
+    """
+
+    edges: npt.NDArray[np.intp]
+    counts: npt.NDArray[np.intp]
+    consistent: bool
+
+
+def edge_topology(faces: npt.NDArray[np.intp]) -> Topology:
+    """The edges of a triangle mesh, how many faces hold each, and the winding's agreement."""
+    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]).astype(np.int64)
+    low, high = directed.min(axis=1), directed.max(axis=1)
+    size = np.int64(high.max() + 1)
+    first, inverse = group_equal(low * size + high)
+    counts = np.bincount(inverse, minlength=len(first))
+    forward = np.bincount(inverse, weights=directed[:, 0] < directed[:, 1], minlength=len(first))
+    shared = counts == 2
+    consistent = bool(np.all(forward[shared] == 1))
+    edges = np.column_stack([low[first], high[first]]).astype(np.intp)
+    return Topology(edges=edges, counts=counts.astype(np.intp), consistent=consistent)
+
+
+def boundary_loops(
+    faces: npt.NDArray[np.intp], topology: Topology | None = None
+) -> list[npt.NDArray[np.intp]]:
     """The boundary loops of a triangle mesh, each an ordered array of vertex indices.
 
     A boundary edge belongs to one face only. Loops are walked along the boundary
     edges whatever the faces' winding; a vertex where the boundary pinches (more than
     two boundary edges) ends a walk, so such a boundary comes back in pieces.
     """
-    edges, counts = edge_counts(faces)
-    boundary = edges[counts == 1]
+    if topology is None:
+        topology = edge_topology(faces)
+    boundary = topology.edges[topology.counts == 1]
     if len(boundary) == 0:
         return []
     neighbours: dict[int, list[int]] = {}

@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from .defaults import UNITS
+from .defaults import MERGE_TOLERANCE, UNITS
 from .errors import MeshError, OptionError, TargetFileError
-from .geometry import edge_counts
+from .geometry import boundary_loops, edge_topology, merge_vertices
 
 __all__ = ["FORMATS", "Mesh", "load_mesh", "mesh_from_arrays"]
 
@@ -37,6 +37,8 @@ class Mesh:
         Where it came from (a path, or ``"<arrays>"``).
     scale : float
         Millimetres per unit of the source's coordinates.
+    loops : list of (b,) int
+        The boundary loops, each an ordered array of vertex indices.
     repairs : dict
         What cleaning changed: ``merged_vertices``, ``removed_faces`` (degenerate or
         duplicate), ``dropped_pieces`` and ``dropped_piece_faces`` (pieces other than
@@ -47,7 +49,8 @@ class Mesh:
     faces: npt.NDArray[np.intp]
     source: str
     repairs: dict[str, int]
-    scale: float = 1.0
+    scale: float
+    loops: list[npt.NDArray[np.intp]]
 
 
 def _units_scale(units: str, scale: float = 1.0) -> float:
@@ -67,8 +70,8 @@ def _largest_component(faces: npt.NDArray[np.intp], n_vertices: int) -> tuple[np
     graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n_vertices,) * 2)
     _, label = connected_components(graph, directed=False)
     face_label = label[faces[:, 0]]
-    used, sizes = np.unique(face_label, return_counts=True)
-    return face_label == used[np.argmax(sizes)], len(used)
+    sizes = np.bincount(face_label)
+    return face_label == np.argmax(sizes), int(np.count_nonzero(sizes))
 
 
 def mesh_from_arrays(
@@ -114,48 +117,74 @@ def mesh_from_arrays(
         raise MeshError(
             f"{source}: {int(bad.sum())} vertices have NaN or infinite coordinates"
         )
-    import trimesh
-
-    mesh = trimesh.Trimesh(vertices * factor, faces, process=False, validate=False)
-    n_vertices, n_faces = len(mesh.vertices), len(mesh.faces)
-    mesh.merge_vertices()
-    merged = n_vertices - len(mesh.vertices)
-    mesh.update_faces(mesh.nondegenerate_faces() & mesh.unique_faces())
-    if len(mesh.faces) == 0:
-        raise MeshError(f"{source}: every face of the mesh is degenerate")
-    _, counts = edge_counts(np.asarray(mesh.faces))
-    if (counts > 2).any():
+    vertices, faces, repairs = _clean(vertices * factor, faces.astype(np.intp), source, strict)
+    topology = edge_topology(faces)
+    if (topology.counts > 2).any():
         raise MeshError(
-            f"{source}: {int((counts > 2).sum())} edges are shared by more than two faces "
+            f"{source}: {int((topology.counts > 2).sum())} edges are shared by more than two faces "
             "(non-manifold); the geodesic needs a manifold surface"
         )
-    fixed_winding = 0
-    if not mesh.is_winding_consistent:
+    if not topology.consistent:
+        import trimesh
+
+        mesh = trimesh.Trimesh(vertices, faces, process=False, validate=False)
         trimesh.repair.fix_winding(mesh)
-        fixed_winding = 1
-    cleaned = len(mesh.faces)
-    keep, pieces = _largest_component(np.asarray(mesh.faces), len(mesh.vertices))
+        faces = np.asarray(mesh.faces, dtype=np.intp)
+        repairs["fixed_winding"] = 1
+    return Mesh(
+        vertices=vertices,
+        faces=faces,
+        source=source,
+        repairs=repairs,
+        scale=factor,
+        loops=boundary_loops(faces, topology),
+    )
+
+
+def _clean(
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], dict[str, int]]:
+    """Merge vertices, drop degenerate and duplicate faces, keep the largest piece."""
+    n_used = int(np.count_nonzero(np.bincount(faces.ravel(), minlength=len(vertices))))
+    vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
+    merged = n_used - len(vertices)
+    span = float(np.ptp(vertices, axis=0).max()) or 1.0
+    n_faces = len(faces)
+    triangles = vertices[faces]
+    doubled_area = np.linalg.norm(
+        np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]), axis=1
+    )
+    keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
+    keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
+    faces = faces[keep]
+    if len(faces) == 0:
+        raise MeshError(f"{source}: every face of the mesh is degenerate")
+    corners = np.sort(faces, axis=1)
+    order = np.lexsort(corners.T[::-1])
+    duplicate = np.zeros(len(faces), dtype=bool)
+    duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
+    faces = faces[~duplicate]
+    cleaned = len(faces)
+    largest, pieces = _largest_component(faces, len(vertices))
     if pieces > 1:
         if strict:
             raise MeshError(
                 f"{source}: the mesh is in {pieces} separate pieces (--strict refuses; without it "
                 "the largest is used)"
             )
-        mesh.update_faces(keep)
-    mesh.remove_unreferenced_vertices()
-    return Mesh(
-        vertices=np.asarray(mesh.vertices, dtype=float),
-        faces=np.asarray(mesh.faces, dtype=np.intp),
-        source=source,
-        repairs={
-            "merged_vertices": merged,
-            "removed_faces": n_faces - cleaned,
-            "dropped_pieces": pieces - 1,
-            "dropped_piece_faces": cleaned - len(mesh.faces),
-            "fixed_winding": fixed_winding,
-        },
-        scale=factor,
-    )
+        faces = faces[largest]
+    if len(faces) < n_faces:
+        used = np.zeros(len(vertices), dtype=bool)
+        used[faces.ravel()] = True
+        remap = np.cumsum(used) - 1
+        vertices, faces = vertices[used], remap[faces].astype(np.intp)
+    return vertices, faces, {
+        "merged_vertices": merged,
+        "removed_faces": n_faces - cleaned,
+        "dropped_pieces": pieces - 1,
+        "dropped_piece_faces": cleaned - len(faces),
+        "fixed_winding": 0,
+    }
 
 
 def load_mesh(
@@ -189,7 +218,9 @@ def load_mesh(
     import trimesh
 
     try:
-        loaded = trimesh.load(path, file_type=suffix[1:], process=False, force="mesh")
+        loaded = trimesh.load(path, file_type=suffix[1:], process=False)
+        if isinstance(loaded, trimesh.Scene):  # a file of several meshes, or none
+            loaded = loaded.to_mesh() if loaded.geometry else None
     except Exception as error:  # trimesh raises many kinds for a broken file
         message = str(error).splitlines()[0] if str(error) else type(error).__name__
         raise TargetFileError(f"{path}: cannot be read as {suffix[1:].upper()} ({message})") from None

@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from .defaults import ROUNDNESS, SYMMETRY_TOLERANCE
 from .errors import MeshError, OptionError
-from .geometry import boundary_loops, chords, signed_area
+from .geometry import chords, signed_area
 from .load import Mesh
 
 __all__ = ["Target", "mirror_asymmetry", "orient", "parse_axis"]
@@ -119,7 +119,7 @@ def orient(
     OptionError
         ``stretch_axis`` lies along the boundary plane's normal.
     """
-    loops = boundary_loops(mesh.faces)
+    loops = mesh.loops
     if not loops:
         raise MeshError(
             f"{mesh.source}: the mesh is closed (no open boundary); the target must be an open "

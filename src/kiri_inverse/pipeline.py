@@ -127,14 +127,19 @@ class Design:
         """A one-screen summary of the design."""
         width, height = self.pattern.size
         target = self.target
-        axis, up = (", ".join(f"{v:.3f}" for v in row) for row in target.rotation[[0, 2]])
+        axis, up = (", ".join(f"{v:.3f}" for v in np.round(row, 3) + 0.0) for row in target.rotation[[0, 2]])
         lines = [
             f"target      {target.source}  ({target.length:.2f} mm long, "
             f"{len(target.faces)} faces, read in {self.units} x {target.scale / UNITS[self.units]:g})",
             f"frame       stretch axis ({axis}), up ({up}) in the file; "
             f"mirror asymmetry {target.asymmetry:.3f} mm",
         ]
-        repairs = [f"{name.replace('_', ' ')} {count}" for name, count in target.repairs.items() if count]
+        # Merged vertices are not news: every STL stores each vertex once per face.
+        repairs = [
+            f"{name.replace('_', ' ')} {count}"
+            for name, count in target.repairs.items()
+            if count and name != "merged_vertices"
+        ]
         if repairs:
             lines.append(f"repaired    {', '.join(repairs)}")
         lines += [

@@ -16,8 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import MeshError, OptionError
-from .geometry import boundary_loops
-from .load import Mesh
+from .load import Mesh, mesh_from_arrays
 
 __all__ = ["cut_normal", "open_surface"]
 
@@ -54,7 +53,7 @@ def open_surface(
     MeshError
         The cut leaves nothing, or a half with no open boundary.
     """
-    if boundary_loops(mesh.faces):
+    if mesh.loops:
         return mesh
     import trimesh
 
@@ -83,15 +82,8 @@ def open_surface(
     half = trimesh.intersections.slice_mesh_plane(whole, normal, centroid, cap=False)
     if half is None or len(half.faces) == 0:
         raise MeshError(f"{mesh.source}: cutting the closed mesh in half left nothing")
-    half.merge_vertices()
-    half.update_faces(half.nondegenerate_faces())
-    half.remove_unreferenced_vertices()
-    if not boundary_loops(np.asarray(half.faces)):
+    # Re-clean the half: merging its vertices makes its boundary one loop.
+    opened = mesh_from_arrays(half.vertices, half.faces, source=mesh.source)
+    if not opened.loops:
         raise MeshError(f"{mesh.source}: the closed mesh cut in half has no open boundary")
-    repairs = dict(mesh.repairs, cut_closed=1)
-    return dataclasses.replace(
-        mesh,
-        vertices=np.asarray(half.vertices, dtype=float),
-        faces=np.asarray(half.faces, dtype=np.intp),
-        repairs=repairs,
-    )
+    return dataclasses.replace(opened, scale=mesh.scale, repairs=dict(mesh.repairs, cut_closed=1))
