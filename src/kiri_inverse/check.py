@@ -3,7 +3,7 @@
 Distances are measured both ways, from points spread uniformly by area on one
 surface to the other surface (predicted -> target and target -> predicted), plus
 the predicted backbone (the ribbons' midpoints) against the target's section
-y = 0. Each distance to a surface is the exact distance to the nearest of the
+y = 0. Each distance to a surface is the exact distance to the nearest of the eight
 triangles whose centroids are nearest the point (a k-d tree over the centroids),
 so the check stays fast on large meshes.
 """
@@ -24,7 +24,7 @@ __all__ = ["Check", "compare", "surface_distance"]
 Array = npt.NDArray[np.float64]
 
 #: Triangles tried per point: those with the nearest centroids.
-_CANDIDATES = 16
+_CANDIDATES = 8
 
 
 @dataclass(frozen=True)
@@ -67,7 +67,8 @@ def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]
 
     triangles = vertices[faces]
     candidates = min(_CANDIDATES, len(faces))
-    _, nearest = cKDTree(triangles.mean(axis=1)).query(points, k=candidates)
+    tree = cKDTree(triangles.mean(axis=1), balanced_tree=False, compact_nodes=False)
+    _, nearest = tree.query(points, k=candidates, workers=-1)
     nearest = np.asarray(nearest).reshape(len(points), candidates)
     repeated = np.repeat(points, candidates, axis=0)
     closest = closest_point(triangles[nearest.ravel()], repeated)

@@ -130,7 +130,11 @@ def backbone(target: Target) -> Array:
     """
     import trimesh
 
-    mesh = trimesh.Trimesh(target.vertices, target.faces, process=False, validate=False)
+    # Only the faces that reach the plane (with a margin for trimesh's on-plane tolerance).
+    y = target.vertices[target.faces, 1]
+    margin = 1e-6 * target.length
+    crossing = target.faces[(y.min(axis=1) <= margin) & (y.max(axis=1) >= -margin)]
+    mesh = trimesh.Trimesh(target.vertices, crossing, process=False, validate=False)
     segments = trimesh.intersections.mesh_plane(mesh, [0.0, 1.0, 0.0], [0.0, 0.0, 0.0])
     if len(segments) == 0:
         raise MeshError(f"{target.source}: the plane y = 0 does not cut the target")

@@ -18,6 +18,7 @@ __all__ = [
     "Topology",
     "edge_topology",
     "group_equal",
+    "hash_rows",
     "merge_vertices",
     "crossings",
     "perimeter",
@@ -137,7 +138,7 @@ def sample_surface(
     rng = np.random.default_rng(seed)
     tri = vertices[faces]
     area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    face = rng.choice(len(faces), size=count, p=area / area.sum())
+    face = np.minimum(np.searchsorted(np.cumsum(area), rng.random(count) * area.sum()), len(faces) - 1)
     u, v = rng.random((2, count))
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
@@ -149,16 +150,25 @@ def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], np
     """Group equal integer keys: ``(first, group)``.
 
     ``first[g]`` is the index of one key of group ``g`` (groups in ascending key
-    order) and ``group[i]`` the group of key ``i``. A stable argsort: numpy's
-    ``unique`` with ``return_inverse`` is several times slower on large arrays.
+    order) and ``group[i]`` the group of key ``i``. One argsort: numpy's ``unique``
+    with ``return_inverse`` is several times slower on large arrays.
     """
-    order = np.argsort(keys, kind="stable")
+    order = np.argsort(keys)
     ordered = keys[order]
     start = np.ones(len(keys), dtype=bool)
     start[1:] = ordered[1:] != ordered[:-1]
     group = np.empty(len(keys), dtype=np.intp)
     group[order] = np.cumsum(start) - 1
     return order[start], group
+
+
+def hash_rows(rows: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
+    """Mix the three integer columns of ``rows (n, 3)`` into one 64-bit key per row."""
+    return (
+        rows[:, 0] * np.uint64(0x9E3779B97F4A7C15)
+        + rows[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
+        + rows[:, 2]
+    )
 
 
 def merge_vertices(
@@ -174,11 +184,12 @@ def merge_vertices(
     used = np.zeros(len(vertices), dtype=bool)
     used[faces.ravel()] = True
     index = np.flatnonzero(used)
-    points = vertices[index]
+    points = vertices if len(index) == len(vertices) else vertices[index]
     spacing = tolerance * (float(np.ptp(points, axis=0).max()) or 1.0)
-    grid = np.round((points - points.min(axis=0)) / spacing).astype(np.uint64)
-    key = grid[:, 0] * np.uint64(0x9E3779B97F4A7C15) + grid[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
-    first, group = group_equal(key + grid[:, 2])
+    scaled = points - points.min(axis=0)
+    scaled /= spacing
+    grid = np.rint(scaled, out=scaled).astype(np.uint64)
+    first, group = group_equal(hash_rows(grid))
     if not np.array_equal(grid[first[group]], grid):  # a collision: sort the points exactly
         order = np.lexsort(grid.T[::-1])
         start = np.ones(len(order), dtype=bool)

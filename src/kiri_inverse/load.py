@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from .defaults import MERGE_TOLERANCE, UNITS
 from .errors import MeshError, OptionError, TargetFileError
-from .geometry import boundary_loops, edge_topology, merge_vertices
+from .geometry import boundary_loops, edge_topology, group_equal, hash_rows, merge_vertices
 
 __all__ = ["FORMATS", "Mesh", "load_mesh", "mesh_from_arrays"]
 
@@ -150,19 +150,27 @@ def _clean(
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)
-    triangles = vertices[faces]
-    doubled_area = np.linalg.norm(
-        np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]), axis=1
+    origin = vertices[faces[:, 0]]
+    first_edge, second_edge = vertices[faces[:, 1]] - origin, vertices[faces[:, 2]] - origin
+    doubled_area = np.sqrt(
+        (first_edge[:, 1] * second_edge[:, 2] - first_edge[:, 2] * second_edge[:, 1]) ** 2
+        + (first_edge[:, 2] * second_edge[:, 0] - first_edge[:, 0] * second_edge[:, 2]) ** 2
+        + (first_edge[:, 0] * second_edge[:, 1] - first_edge[:, 1] * second_edge[:, 0]) ** 2
     )
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
     keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
     faces = faces[keep]
     if len(faces) == 0:
         raise MeshError(f"{source}: every face of the mesh is degenerate")
-    corners = np.sort(faces, axis=1)
-    order = np.lexsort(corners.T[::-1])
-    duplicate = np.zeros(len(faces), dtype=bool)
-    duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
+    corners = np.sort(faces, axis=1).astype(np.uint64)
+    first, group = group_equal(hash_rows(corners))
+    if np.array_equal(corners[first[group]], corners):
+        duplicate = np.ones(len(faces), dtype=bool)
+        duplicate[first] = False
+    else:  # a hash collision: compare the sorted corners exactly
+        order = np.lexsort(corners.T[::-1])
+        duplicate = np.zeros(len(faces), dtype=bool)
+        duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
     faces = faces[~duplicate]
     cleaned = len(faces)
     largest, pieces = _largest_component(faces, len(vertices))

@@ -10,6 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,6 +61,8 @@ class Design:
         How far that shape is from the target.
     units : str
         The unit the target file was read in.
+    timings : dict
+        Seconds each step took, by step name.
     """
 
     target: Target
@@ -68,6 +73,7 @@ class Design:
     predicted: Predicted | None
     check: Check | None
     units: str
+    timings: dict[str, float] = dataclasses.field(default_factory=dict)
 
     @property
     def eta_x(self) -> float:
@@ -121,6 +127,7 @@ class Design:
             "repairs": dict(target.repairs),
             "precursor_boundary": self.pattern.boundary.tolist(),
             "check": None if self.check is None else {"model": "affine", **self.check.as_dict()},
+            "timings_s": dict(self.timings),
         }
 
     def summary(self) -> str:
@@ -208,6 +215,7 @@ def design(
     force: bool = False,
     strict: bool = False,
     check: bool = True,
+    progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
 
@@ -241,6 +249,10 @@ def design(
         Refuse a mesh in several pieces instead of using the largest.
     check : bool
         Run the forward check (the predicted shape and its distance to the target).
+    progress : callable, optional
+        Called with each step's name (``"load"``, ``"open"``, ``"orient"``,
+        ``"extract"``, ``"fit"``, ``"map"``, ``"pattern"``, ``"forward"``, ``"check"``)
+        as it starts; the CLI uses it for its progress display.
 
     Raises
     ------
@@ -248,33 +260,45 @@ def design(
         Its subclasses say what is wrong: ``MeshError`` (the target),
         ``OptionError`` (an argument), ``InfeasibleError`` (no sheet reaches it).
     """
-    mesh = open_surface(_as_mesh(target, units, scale, strict), cut_plane, stretch_axis)
+    clock = _Clock(progress)
+    with clock("load"):
+        mesh = _as_mesh(target, units, scale, strict)
+    with clock("open"):
+        mesh = open_surface(mesh, cut_plane, stretch_axis)
     if sheet_length is not None:
         if not (np.isfinite(sheet_length) and sheet_length > 0):
             raise OptionError(f"--length: must be a positive length in mm, not {sheet_length}")
-        # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
-        first = orient(mesh, stretch_axis, force=force)
-        fit = fit_elastica(extract(first, None).geodesic)
-        eta_x = map_eq4(first.boundary, fit.length, fit.chord).eta_x
-        factor = sheet_length / (eta_x * first.length)
-        mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
-    oriented = orient(mesh, stretch_axis, force=force)
-    curves = extract(oriented, station)
-    fit = fit_elastica(curves.geodesic)
-    precursor = map_eq4(curves.boundary, fit.length, fit.chord)
-    pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width)
+        with clock("size"):
+            # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
+            first = orient(mesh, stretch_axis, force=force)
+            fit = fit_elastica(extract(first, None).geodesic)
+            eta_x = map_eq4(first.boundary, fit.length, fit.chord).eta_x
+            factor = sheet_length / (eta_x * first.length)
+            mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
+    with clock("orient"):
+        oriented = orient(mesh, stretch_axis, force=force)
+    with clock("extract"):
+        curves = extract(oriented, station)
+    with clock("fit"):
+        fit = fit_elastica(curves.geodesic)
+    with clock("map"):
+        precursor = map_eq4(curves.boundary, fit.length, fit.chord)
+    with clock("pattern"):
+        pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width)
     predicted = result = None
     if check:
-        predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
-        result = compare(
-            predicted.vertices,
-            predicted.faces,
-            predicted.backbone,
-            oriented.vertices,
-            oriented.faces,
-            curves.backbone,
-            oriented.length,
-        )
+        with clock("forward"):
+            predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
+        with clock("check"):
+            result = compare(
+                predicted.vertices,
+                predicted.faces,
+                predicted.backbone,
+                oriented.vertices,
+                oriented.faces,
+                curves.backbone,
+                oriented.length,
+            )
     return Design(
         target=oriented,
         curves=curves,
@@ -284,4 +308,23 @@ def design(
         predicted=predicted,
         check=result,
         units=units,
+        timings=clock.timings,
     )
+
+
+class _Clock:
+    """Times the steps of a design, and tells ``progress`` when each starts."""
+
+    def __init__(self, progress: Callable[[str], None] | None) -> None:
+        self.timings: dict[str, float] = {}
+        self.progress = progress
+
+    @contextmanager
+    def __call__(self, step: str) -> Iterator[None]:
+        if self.progress is not None:
+            self.progress(step)
+        start = time.perf_counter()
+        try:
+            yield
+        finally:
+            self.timings[step] = time.perf_counter() - start
