@@ -17,7 +17,7 @@ import numpy.typing as npt
 from scipy.spatial import cKDTree
 
 from .defaults import CHECK_SAMPLES, CHECK_SEED
-from .geometry import point_polyline_distance, sample_surface
+from .geometry import closest_on_triangles, point_polyline_distance, sample_surface
 
 __all__ = ["Check", "compare", "surface_distance"]
 
@@ -63,15 +63,13 @@ class Check:
 
 def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
     """Distance from each of ``points (n, 3)`` to a triangle mesh."""
-    from trimesh.triangles import closest_point
-
     triangles = vertices[faces]
     candidates = min(_CANDIDATES, len(faces))
     tree = cKDTree(triangles.mean(axis=1), balanced_tree=False, compact_nodes=False)
     _, nearest = tree.query(points, k=candidates, workers=-1)
     nearest = np.asarray(nearest).reshape(len(points), candidates)
     repeated = np.repeat(points, candidates, axis=0)
-    closest = closest_point(triangles[nearest.ravel()], repeated)
+    closest = closest_on_triangles(triangles[nearest.ravel()], repeated)
     distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
     return np.asarray(distance.min(axis=1))
 

@@ -27,9 +27,9 @@ RIBBON_WIDTH = 1.5
 #: Samples along each ribbon of a predicted surface.
 RIBBON_SAMPLES = 33
 #: Samples along the elastica when a geodesic is fitted.
-FIT_SAMPLES = 2001
+FIT_SAMPLES = 801
 #: Points sampled on each surface for the forward check.
-CHECK_SAMPLES = 20000
+CHECK_SAMPLES = 10000
 #: Seed of those samples, so that a check is repeatable.
 CHECK_SEED = 0
 #: A geodesic less than this much longer than its chord (relative) means a flat target.

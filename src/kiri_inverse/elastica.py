@@ -225,7 +225,7 @@ def fit_elastica(points: Array) -> ElasticaFit:
     k = modulus_from_chord_ratio(ratio)
     coords = _plane_coordinates(points)
     top = max_modulus() - 1e-6
-    grid = np.linspace(0.02, top, 46)
+    grid = np.linspace(0.02, top, 24)
     errors = [_residual_rms(coords, chord, kk) for kk in grid]
     best = int(np.argmin(errors))
     low, high = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]

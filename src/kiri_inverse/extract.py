@@ -25,7 +25,7 @@ from scipy.spatial import cKDTree
 
 from .defaults import GEODESIC_BAND
 from .errors import MeshError, OptionError
-from .geometry import crossings, polyline_length, widths
+from .geometry import crossings, plane_section, polyline_length, widths
 from .orient import Target
 
 __all__ = ["Curves", "backbone", "extract", "geodesic", "widest_station"]
@@ -128,17 +128,10 @@ def backbone(target: Target) -> Array:
     MeshError
         When the plane y = 0 does not cut the target.
     """
-    import trimesh
-
-    # Only the faces that reach the plane (with a margin for trimesh's on-plane tolerance).
-    y = target.vertices[target.faces, 1]
-    margin = 1e-6 * target.length
-    crossing = target.faces[(y.min(axis=1) <= margin) & (y.max(axis=1) >= -margin)]
-    mesh = trimesh.Trimesh(target.vertices, crossing, process=False, validate=False)
-    segments = trimesh.intersections.mesh_plane(mesh, [0.0, 1.0, 0.0], [0.0, 0.0, 0.0])
+    segments = plane_section(target.vertices, target.faces, axis=1)
     if len(segments) == 0:
         raise MeshError(f"{target.source}: the plane y = 0 does not cut the target")
-    line = _chain(np.asarray(segments), 1e-9 * max(target.length, 1.0))[0]
+    line = _chain(segments, 1e-9 * max(target.length, 1.0))[0]
     return line[::-1].copy() if line[0, 0] > line[-1, 0] else line
 
 

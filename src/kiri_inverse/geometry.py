@@ -15,6 +15,7 @@ from scipy.optimize import brentq
 __all__ = [
     "boundary_loops",
     "chords",
+    "closest_on_triangles",
     "Topology",
     "edge_topology",
     "group_equal",
@@ -22,6 +23,7 @@ __all__ = [
     "merge_vertices",
     "crossings",
     "perimeter",
+    "plane_section",
     "perimeter_preserving_scale",
     "point_polyline_distance",
     "rows_to_mesh",
@@ -269,6 +271,66 @@ def boundary_loops(
             unvisited.discard(node)
         loops.append(np.asarray(loop, dtype=np.intp))
     return loops
+
+
+def closest_on_triangles(triangles: Array, points: Array) -> Array:
+    """The point of each triangle ``(n, 3, 3)`` nearest each point ``(n, 3)``, pairwise.
+
+    Ericson's region test (Real-Time Collision Detection, 5.1.5), vectorized.
+    """
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    ab, ac, ap = b - a, c - a, points - a
+    d1, d2 = (ab * ap).sum(1), (ac * ap).sum(1)
+    bp = points - b
+    d3, d4 = (ab * bp).sum(1), (ac * bp).sum(1)
+    cp = points - c
+    d5, d6 = (ab * cp).sum(1), (ac * cp).sum(1)
+    va = d3 * d6 - d5 * d4
+    vb = d5 * d2 - d1 * d6
+    vc = d1 * d4 - d3 * d2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denominator = va + vb + vc
+        v = np.where(denominator != 0, vb / denominator, 0.0)
+        w = np.where(denominator != 0, vc / denominator, 0.0)
+        result = a + v[:, None] * ab + w[:, None] * ac  # inside the face
+        regions = [
+            # (condition, point), the first that holds wins, so tested in reverse below.
+            ((va <= 0) & (d4 - d3 >= 0) & (d5 - d6 >= 0),
+             b + ((d4 - d3) / ((d4 - d3) + (d5 - d6)))[:, None] * (c - b)),
+            ((vb <= 0) & (d2 >= 0) & (d6 <= 0), a + (d2 / (d2 - d6))[:, None] * ac),
+            ((vc <= 0) & (d1 >= 0) & (d3 <= 0), a + (d1 / (d1 - d3))[:, None] * ab),
+            ((d6 >= 0) & (d5 <= d6), c),
+            ((d3 >= 0) & (d4 <= d3), b),
+            ((d1 <= 0) & (d2 <= 0), a),
+        ]
+    for condition, point in regions:
+        result = np.where(condition[:, None], point, result)
+    return result
+
+
+def plane_section(vertices: Array, faces: npt.NDArray[np.intp], axis: int) -> Array:
+    """The section of a triangle mesh by the plane ``coordinate[axis] = 0``, as segments ``(s, 2, 3)``.
+
+    A vertex on the plane counts as on its positive side, so every face that crosses
+    gives exactly one segment, and neighbouring faces share their end points exactly.
+    """
+    side = vertices[:, axis] >= 0.0
+    corner = side[faces]
+    crossing = corner.any(axis=1) & ~corner.all(axis=1)
+    faces, corner = faces[crossing], corner[crossing]
+    ends = []
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        cut = corner[:, i] != corner[:, j]
+        low = np.minimum(faces[:, i], faces[:, j])
+        high = np.maximum(faces[:, i], faces[:, j])
+        p, q = vertices[low], vertices[high]
+        t = p[:, axis] / (p[:, axis] - q[:, axis] + (~cut))
+        ends.append((cut, p + t[:, None] * (q - p)))
+    points = np.stack([point for _, point in ends], axis=1)
+    cut = np.stack([c for c, _ in ends], axis=1)
+    # Each crossing face has exactly two cut edges: take them in order.
+    order = np.argsort(~cut, axis=1, kind="stable")[:, :2]
+    return np.take_along_axis(points, order[:, :, None], axis=1)
 
 
 def rows_to_mesh(rows: Array, start: Array, end: Array) -> tuple[Array, npt.NDArray[np.intp]]:

@@ -195,6 +195,31 @@ def _clean(
     }
 
 
+def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]] | None:
+    """Read a binary STL as a vertex soup, or return None for an ASCII one.
+
+    Raises
+    ------
+    TargetFileError
+        A binary STL whose size does not match its triangle count (truncated).
+    """
+    data = path.read_bytes()
+    if len(data) >= 84:
+        count = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0])
+        if len(data) == 84 + 50 * count:
+            record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+            corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"]
+            return corners.reshape(-1, 3).astype(float), np.arange(3 * count).reshape(-1, 3)
+    if data.lstrip()[:5].lower() == b"solid":
+        return None  # ASCII: trimesh reads it
+    if len(data) >= 84:
+        raise TargetFileError(
+            f"{path}: a binary STL of {count} triangles should be {84 + 50 * count} bytes, "
+            f"not {len(data)} (truncated or not an STL)"
+        )
+    raise TargetFileError(f"{path}: too short for an STL ({len(data)} bytes)")
+
+
 def load_mesh(
     path: str | os.PathLike[str], units: str = "mm", scale: float = 1.0, strict: bool = False
 ) -> Mesh:
@@ -223,6 +248,10 @@ def load_mesh(
         )
     if path.stat().st_size == 0:
         raise TargetFileError(f"{path}: the file is empty")
+    if suffix == ".stl":
+        binary = _read_binary_stl(path)
+        if binary is not None:
+            return mesh_from_arrays(*binary, units=units, source=str(path), scale=scale, strict=strict)
     import trimesh
 
     try:

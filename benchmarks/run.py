@@ -1,0 +1,174 @@
+"""Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 10^5 and 10^6 faces.
+
+    python benchmarks/run.py [--sizes 1e4 1e5 1e6] [--runs 3] [--out outputs/benchmark.md]
+
+Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
+geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
+exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
+
+- times the whole command ``kiri-inverse TARGET -o OUT.dxf --report R.json`` in a fresh
+  process, several runs (median), and measures the peak memory (max RSS) of each;
+- reads the time of every pipeline step from the report (median over the runs);
+- times the naive baseline in the same run: potpourri3d's heat-method distance solver
+  built on the whole mesh, and the distance it gives between the geodesic's end points;
+- prints a table with the ratios and the geodesic errors and writes it as Markdown.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+
+EXACT = 70.904170
+ROOT = Path(__file__).resolve().parents[1]
+
+# Runs a command and prints its own wall time and its child's peak memory (KiB).
+_MEASURE = textwrap.dedent(
+    """
+    import resource, subprocess, sys, time
+    start = time.perf_counter()
+    code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode
+    print(time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, code)
+    """
+)
+
+_NAIVE = textwrap.dedent(
+    """
+    import resource, sys, time
+    import numpy as np
+    import potpourri3d as pp3d
+    from kiri_inverse.load import load_mesh
+    mesh = load_mesh(sys.argv[1])
+    v = mesh.vertices
+    ends = [int(np.argmin(np.linalg.norm(v - p, axis=1))) for p in ([0, -25, 0], [0, 25, 0])]
+    start = time.perf_counter()
+    solver = pp3d.MeshHeatMethodDistanceSolver(v, mesh.faces)
+    built = time.perf_counter()
+    distance = solver.compute_distance(ends[0])[ends[1]]
+    done = time.perf_counter()
+    print(built - start, done - built, distance, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+    """
+)
+
+
+def make_target(faces: float, folder: Path) -> tuple[Path, int]:
+    from kiri_inverse import shapes
+    from kiri_inverse.files import write_mesh
+
+    stations = int(round(np.sqrt(faces))) | 1  # odd: a row of vertices at x = 0
+    half_width = lambda x: 25.0 * np.sqrt(np.clip(1.0 - (np.asarray(x) / 40.0) ** 2, 0.0, None))  # noqa: E731
+    vertices, triangles = shapes.dome(half_width, -40.0, 40.0, 0.8, stations=stations, around=stations // 2)
+    path = folder / f"ellipsoid-{len(triangles)}.stl"
+    write_mesh(vertices, triangles, path)
+    return path, len(triangles)
+
+
+def measure(command: list[str]) -> tuple[float, float, int]:
+    out = subprocess.run([sys.executable, "-c", _MEASURE, *command], capture_output=True, text=True, check=True)
+    seconds, rss, code = out.stdout.split()
+    return float(seconds), int(rss) / 1024.0, int(code)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=float, nargs="+", default=[1e4, 1e5, 1e6])
+    parser.add_argument("--runs", type=int, default=3)
+    parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmark.md")
+    parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
+    args = parser.parse_args()
+    cli = str(Path(sys.executable).with_name("kiri-inverse"))
+    rows, steps_table = [], []
+    help_times = [measure([cli, "--help"])[0] for _ in range(5)]
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        for size in args.sizes:
+            target, n_faces = make_target(size, folder)
+            walls, peaks, timings, lengths = [], [], [], []
+            for run in range(args.runs):
+                report = folder / f"r{run}.json"
+                wall, peak, code = measure([cli, str(target), "-o", str(folder / "o.dxf"), "--report", str(report), "-q"])
+                if code != 0:
+                    raise SystemExit(f"kiri-inverse failed on {target} (exit {code})")
+                data = json.loads(report.read_text())
+                walls.append(wall)
+                peaks.append(peak)
+                timings.append(data["timings_s"])
+                lengths.append(data["geodesic_length"])
+            steps = {name: statistics.median(t[name] for t in timings) for name in timings[0]}
+            row = {
+                "faces": n_faces,
+                "wall": statistics.median(walls),
+                "peak": max(peaks),
+                "steps": steps,
+                "error": lengths[0] / EXACT - 1.0,
+            }
+            if not args.no_naive:
+                out = subprocess.run([sys.executable, "-c", _NAIVE, str(target)], capture_output=True, text=True, check=True)
+                build, solve, distance, rss = out.stdout.split()
+                row.update(naive_build=float(build), naive_solve=float(solve),
+                           naive_error=float(distance) / EXACT - 1.0, naive_peak=int(rss) / 1024.0)
+            rows.append(row)
+            print(f"{n_faces:>9} faces: {row['wall']:.2f} s, {row['peak']:.0f} MiB", file=sys.stderr)
+            steps_table.append((n_faces, steps))
+    lines = [
+        "# Benchmark",
+        "",
+        f"Made by `python benchmarks/run.py` on {time.strftime('%Y-%m-%d')}, {args.runs} runs per size "
+        f"(median), on this machine ({_machine()}). Targets: the half ellipsoid (40, 25, 20) mm; "
+        f"exact geodesic {EXACT} mm.",
+        "",
+        "| faces | end to end (s) | peak memory (MiB) | geodesic error | heat-method build, whole mesh (s) | "
+        "its memory (MiB) | its error | speed-up over the heat build | s per 10^6 faces |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for row in rows:
+        naive = row.get("naive_build")
+        lines.append(
+            f"| {row['faces']} | {row['wall']:.2f} | {row['peak']:.0f} | {100 * row['error']:+.4f} % | "
+            + (f"{naive:.2f} | {row['naive_peak']:.0f} | {100 * row['naive_error']:+.2f} % | "
+               f"{naive / row['wall']:.1f}x | " if naive is not None else "- | - | - | - | ")
+            + f"{row['wall'] / row['faces'] * 1e6:.2f} |"
+        )
+    lines += [
+        "",
+        f"`kiri-inverse --help`: {statistics.median(help_times):.3f} s (median of 5).",
+        "",
+        "Seconds per step (median), from the report's `timings_s`; the rest of the end-to-end "
+        "time is Python's start-up, imports and writing the files:",
+        "",
+        "| faces | " + " | ".join(steps_table[0][1]) + " |",
+        "| --- |" + " --- |" * len(steps_table[0][1]),
+    ]
+    for n_faces, steps in steps_table:
+        lines.append(f"| {n_faces} | " + " | ".join(f"{v:.3f}" for v in steps.values()) + " |")
+    if len(rows) > 1:
+        lines += ["", "Growth between sizes (time ratio over face ratio; 1 is linear):", ""]
+        for a, b in zip(rows, rows[1:]):
+            face_ratio = b["faces"] / a["faces"]
+            lines.append(
+                f"- {a['faces']} -> {b['faces']} faces (x{face_ratio:.1f}): time x{b['wall'] / a['wall']:.2f}, "
+                f"memory x{b['peak'] / a['peak']:.2f}"
+            )
+    text = "\n".join(lines) + "\n"
+    print(text)
+    args.out.write_text(text)
+
+
+def _machine() -> str:
+    import os
+    import platform
+
+    return f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+
+
+if __name__ == "__main__":
+    main()
