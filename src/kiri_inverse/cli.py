@@ -12,6 +12,7 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
+from contextlib import nullcontext
 from pathlib import Path
 from typing import NoReturn
 
@@ -128,7 +129,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
-    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument(
+        "-q", "--quiet", action="store_true", help="print nothing on success, and no progress"
+    )
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     return parser
@@ -139,6 +142,7 @@ def _run(args: argparse.Namespace) -> int:
     from .errors import OptionError
     from .files import MESH_FORMATS, check_output_path
     from .orient import parse_axis
+    from .progress import Progress
 
     output = args.output or f"{Path(args.target).stem}.dxf"
     outputs = [(output, "--output"), (args.report, "--report"), (args.predicted, "--predicted")]
@@ -152,20 +156,23 @@ def _run(args: argparse.Namespace) -> int:
             raise OptionError("--predicted needs the forward check; drop --no-check")
     axis = None if args.stretch_axis is None else parse_axis(args.stretch_axis)
     cut = None if args.cut_plane is None else parse_axis(args.cut_plane, "--cut-plane")
-    result = design(
-        args.target,
-        ribbon_width=args.ribbon_width,
-        boundary_width=args.boundary_width,
-        station=args.station,
-        units=args.units,
-        scale=args.scale,
-        sheet_length=args.length,
-        stretch_axis=axis,
-        cut_plane=cut,
-        force=args.force,
-        strict=args.strict,
-        check=not args.no_check,
-    )
+    show = not args.quiet and sys.stderr.isatty()
+    with Progress() if show else nullcontext() as progress:
+        result = design(
+            args.target,
+            ribbon_width=args.ribbon_width,
+            boundary_width=args.boundary_width,
+            station=args.station,
+            units=args.units,
+            scale=args.scale,
+            sheet_length=args.length,
+            stretch_axis=axis,
+            cut_plane=cut,
+            force=args.force,
+            strict=args.strict,
+            check=not args.no_check,
+            progress=progress,
+        )
     result.write_dxf(output)
     if args.report is not None:
         result.write_report(args.report)

@@ -68,7 +68,7 @@ def _largest_component(faces: npt.NDArray[np.intp], n_vertices: int) -> tuple[np
 
     edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]]])
     graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n_vertices,) * 2)
-    _, label = connected_components(graph, directed=False)
+    _, label = connected_components(graph, directed=True, connection="weak")
     face_label = label[faces[:, 0]]
     sizes = np.bincount(face_label)
     return face_label == np.argmax(sizes), int(np.count_nonzero(sizes))
