@@ -27,6 +27,7 @@ def test_droplet_end_to_end(tmp_path, capsys):
     assert code == 0
     printed = capsys.readouterr().out
     assert "eta_x = 0.8898" in printed and "eps_re = 0.1239" in printed
+    assert "peak bending strain" in printed
     data = json.loads(report.read_text())
     assert REPORT_FIELDS <= set(data)
     assert data["eps_re"] == pytest.approx(0.124, abs=1e-3)
@@ -40,8 +41,8 @@ def test_droplet_end_to_end(tmp_path, capsys):
     # The affine model misses the droplet mostly at its tip: about 1.7 % RMS (MODEL.md).
     assert 0.01 < check["to_predicted_rms_fraction"] < 0.025
     outline, _ = read_dxf_checked(out, data["n_cuts"])
-    np.testing.assert_allclose(data["precursor_boundary"], outline, atol=1e-9)
     assert data["sheet_size_mm"] == pytest.approx(np.ptp(outline, axis=0).tolist())
+    assert data["precursor_size_mm"] == pytest.approx(np.ptp(data["precursor_boundary"], axis=0).tolist())
     import trimesh
 
     mesh = trimesh.load(predicted)

@@ -20,14 +20,23 @@ def test_dxf_holds_the_pattern(shipped, tmp_path):
     path = tmp_path / "sheet.dxf"
     shipped.write_dxf(path)
     outline, cuts = read_dxf_checked(path, len(shipped.pattern.cuts))
-    np.testing.assert_allclose(outline, shipped.pattern.outline, atol=1e-9)
-    # The report's precursor boundary is the DXF's outline.
-    np.testing.assert_allclose(shipped.report()["precursor_boundary"], outline, atol=1e-9)
-    # The sheet's lower-left corner at the origin, the stretch axis along X.
-    np.testing.assert_allclose(outline.min(axis=0), 0.0, atol=1e-9)
+    np.testing.assert_allclose(outline, shipped.sheet.outline, atol=1e-9)
+    np.testing.assert_allclose(cuts, shipped.sheet.cuts, atol=1e-9)
+    # The report's precursor boundary is the bare Gamma^P, in the DXF's frame: the
+    # outline with its tabs holds it, and the cuts lie inside it.
+    from shapely.geometry import LineString, Polygon
+
+    bare = np.array(shipped.report()["precursor_boundary"])
+    assert Polygon(outline).buffer(1e-6).contains(Polygon(bare))
+    assert all(Polygon(bare).contains(LineString(cut)) for cut in cuts)
+    np.testing.assert_allclose(np.ptp(bare, axis=0), shipped.pattern.size, atol=1e-9)
+    # The drawing's lower-left corner at the origin, the stretch axis along X.
+    np.testing.assert_allclose(np.minimum(outline.min(axis=0), 0.0), 0.0, atol=1e-9)
     width, height = shipped.pattern.size
     assert width == pytest.approx(shipped.eta_x * shipped.target.length, rel=1e-9)
     assert height == pytest.approx(np.ptp(outline[:, 1]))
+    # The tabs add a tab's length at each end.
+    assert np.ptp(outline[:, 0]) == pytest.approx(width + 2 * 15.0, rel=1e-9)
 
 
 def test_cuts_are_at_the_ribbon_pitch_and_end_on_the_boundary_ribbon(shipped):
@@ -38,7 +47,7 @@ def test_cuts_are_at_the_ribbon_pitch_and_end_on_the_boundary_ribbon(shipped):
     lattice = (x - pattern.centre[0]) / pattern.ribbon_width - 0.5
     np.testing.assert_allclose(lattice, np.round(lattice), atol=1e-9)
     assert np.min(np.abs(pattern.stations - pattern.centre[0])) == pytest.approx(0.0, abs=1e-9)
-    ring = LinearRing(pattern.outline)
+    ring = LinearRing(pattern.boundary)
     ends = pattern.cuts.reshape(-1, 2)
     distance = np.array([ring.distance(Point(p)) for p in ends])
     np.testing.assert_allclose(distance, pattern.boundary_width, atol=1e-3)
@@ -53,7 +62,7 @@ def test_ribbon_and_boundary_widths_change_the_pattern(tmp_path):
     assert len(coarse.pattern.cuts) == pytest.approx(len(fine.pattern.cuts) / 2, abs=1)
     assert coarse.eps_re == fine.eps_re
     coarse = ki.design(target, ribbon_width=3.0, boundary_width=4.0, check=False)
-    ring = LinearRing(coarse.pattern.outline)
+    ring = LinearRing(coarse.pattern.boundary)
     distance = [ring.distance(Point(p)) for p in coarse.pattern.cuts.reshape(-1, 2)]
     np.testing.assert_allclose(distance, 4.0, atol=1e-3)
     coarse.write_dxf(tmp_path / "coarse.dxf")

@@ -19,6 +19,7 @@ import pytest
 from shapely.geometry import Polygon
 
 import kiri_inverse as ki
+from kiri_inverse.sheet import SheetOptions
 
 from .conftest import ROOT
 
@@ -30,12 +31,22 @@ def _program(name: str, variable: str | None = None) -> str:
     return found
 
 
-@pytest.fixture(scope="module", params=["droplet", "vase"])
+CASES = {
+    "droplet": {},
+    "vase": {},
+    "droplet-holes-kerf": {"sheet": SheetOptions(clamp_hole=5.0, stop_holes=0.5, kerf=0.1, name="droplet")},
+    "vase-r12": {"version": "R12"},
+}
+
+
+@pytest.fixture(scope="module", params=list(CASES))
 def written(request, tmp_path_factory):
     folder = tmp_path_factory.mktemp(request.param)
-    result = ki.design(ROOT / "targets" / f"{request.param}.stl", check=False)
+    case = CASES[request.param]
+    result = ki.design(ROOT / "targets" / f"{request.param.split('-')[0]}.stl", check=False,
+                       sheet=case.get("sheet"))
     path = folder / f"{request.param}.dxf"
-    result.write_dxf(path)
+    result.write_dxf(path, case.get("version", "R2010"))
     return result, path
 
 
@@ -63,31 +74,46 @@ def test_librecad_draws_the_sheet(written):
     pixels = np.asarray(Image.open(folder / "page.png").convert("RGB")).astype(int)
     red = (pixels[..., 0] > 150) & (pixels[..., 1] < 100) & (pixels[..., 2] < 100)
     blue = (pixels[..., 2] > 150) & (pixels[..., 0] < 100) & (pixels[..., 1] < 100)
-    assert red.sum() > 200, "no outline drawn"
-    assert blue.sum() > 200, "no cuts drawn"
-    # The red outline's extent on the page has the sheet's proportions.
+    assert red.sum() > 500, "no outline or cuts drawn"
+    # The red drawing's extent on the page has the sheet's proportions ...
     rows, cols = np.nonzero(red)
-    width, height = result.pattern.size
+    width, height = result.sheet.size
     assert (np.ptp(cols) / np.ptp(rows)) == pytest.approx(width / height, rel=0.03)
-    # Every cut lies inside the drawn outline's extent.
-    brows, bcols = np.nonzero(blue)
-    assert cols.min() <= bcols.min() and bcols.max() <= cols.max()
-    assert rows.min() <= brows.min() and brows.max() <= rows.max()
+    # ... and the cuts are drawn where they are: the page's red columns, mapped back to
+    # mm, cover each cut's x within a pixel or two.
+    scale = np.ptp(cols) / width
+    low = result.sheet.outline[:, 0].min()
+    drawn = np.unique(cols)
+    for x in result.sheet.cuts[:, 0, 0]:
+        assert np.abs(drawn - (cols.min() + (x - low) * scale)).min() <= 2.0
+    # The engraving, blue, lies on the tabs: beyond the bare precursor's ends.
+    assert blue.sum() > 20, "no engraving drawn"
+    bare = result.sheet.boundary[:, 0]
+    blue_x = low + (np.nonzero(blue)[1] - cols.min()) / scale
+    assert np.all((blue_x < bare.min() + 1.0) | (blue_x > bare.max() - 1.0))
 
 
 def test_meerk40t_loads_every_element_in_mm(written):
     meerk40t = _program("meerk40t", "KIRI_MEERK40T")
     result, path = written
+    sheet = result.sheet
+    count = 1 + len(sheet.cuts) + len(sheet.holes) + len(sheet.texts)
+    # "frame" draws the outline's bounding box as element number `count`.
     run = subprocess.run(
-        ["timeout", "120", meerk40t, "-Z", "-X", "-A", "-e", f"load {path}",
-         "-e", "element0 area", "-e", "quit"],
+        ["timeout", "120", meerk40t, "-Z", "-X", "-A", "-e", f"load {path}", "-e", "elements",
+         "-e", "element0 area", "-e", "element0 select", "-e", "frame", "-e", f"element{count} area",
+         "-e", "quit"],
         capture_output=True,
         text=True,
     )
     log = run.stdout + run.stderr
     added = re.search(r"added: (\d+)", log)
     assert added, log[-2000:]
-    assert int(added.group(1)) == 1 + len(result.pattern.cuts)
-    area = re.search(r"Area= ([0-9.]+) mm", log)
-    assert area, log[-2000:]
-    assert float(area.group(1)) == pytest.approx(Polygon(result.pattern.outline).area, rel=1e-3)
+    assert int(added.group(1)) == count
+    assert len(re.findall(r"\d+: Text None", log)) == len(sheet.texts)
+    areas = [float(a) for a in re.findall(r"Area= ([0-9.]+) mm", log)]
+    assert len(areas) == 2, log[-2000:]
+    # In mm: the outline's area, and its bounding box: the sheet's width x height.
+    assert areas[0] == pytest.approx(Polygon(sheet.outline).area, rel=1e-3)
+    width, height = sheet.size
+    assert areas[1] == pytest.approx(width * height, rel=1e-3)

@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 from .defaults import CHECK_SAMPLES, CHECK_SEED
 from .geometry import closest_on_triangles, point_polyline_distance, sample_surface
 
-__all__ = ["Check", "compare", "surface_distance"]
+__all__ = ["Check", "colour_map", "compare", "surface_distance"]
 
 Array = npt.NDArray[np.float64]
 
@@ -104,3 +104,11 @@ def compare(
         backbone_rms=_rms(backbone),
         backbone_max=float(backbone.max()),
     )
+
+
+def colour_map(values: Array) -> npt.NDArray[np.uint8]:
+    """RGBA colours ``(n, 4)`` for values from 0 (blue) through yellow to the largest (red)."""
+    scaled = values / max(float(values.max()), 1e-12)
+    anchors = np.array([0.0, 0.5, 1.0])
+    rgb = [np.interp(scaled, anchors, channel) for channel in ([40, 250, 220], [60, 210, 30], [200, 40, 30])]
+    return np.column_stack([*rgb, np.full(len(values), 255)]).astype(np.uint8)

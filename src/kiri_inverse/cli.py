@@ -18,6 +18,8 @@ from typing import NoReturn
 
 from . import __version__
 from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
+from .dxf import DXF_VERSIONS
+from .material import MATERIALS
 
 __all__ = ["main"]
 
@@ -45,6 +47,24 @@ def _length(text: str) -> float:
     return value
 
 
+def _kerf(text: str) -> float:
+    value = _number(text)
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a length of 0 mm or more, not {text}")
+    return value
+
+
+def _bed(text: str) -> tuple[float, float]:
+    parts = text.lower().replace(" ", "").split("x")
+    try:
+        width, height = (float(part) for part in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not WIDTHxHEIGHT in mm, e.g. 600x400") from None
+    if not all(math.isfinite(v) and v > 0 for v in (width, height)):
+        raise argparse.ArgumentTypeError(f"{text!r}: both sizes must be positive")
+    return width, height
+
+
 def _finite(text: str) -> float:
     value = _number(text)
     if not math.isfinite(value):
@@ -68,7 +88,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--report", metavar="FILE.json", help="also write the design as JSON")
     parser.add_argument(
-        "--predicted", metavar="FILE", help="also write the predicted surface (.stl or .ply)"
+        "--predicted",
+        metavar="FILE",
+        help="also write the predicted surface: .stl, or .ply or .glb coloured by its distance "
+        "to the target",
+    )
+    parser.add_argument(
+        "--preview", metavar="FILE.png", help="also draw the pattern and the three views as PNG"
     )
     parser.add_argument(
         "--ribbon-width",
@@ -121,7 +147,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="design even when the stretch axis is ambiguous or the target is not mirror-symmetric",
     )
     parser.add_argument(
-        "--strict", action="store_true", help="refuse a mesh in several pieces (default: use the largest)"
+        "--strict",
+        action="store_true",
+        help="refuse a mesh in several pieces (default: use the largest) and a design whose "
+        "ribbons bend past the allowable strain (default: flag it)",
     )
     parser.add_argument(
         "--no-clobber", action="store_true", help="refuse to overwrite an existing output file"
@@ -129,6 +158,33 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
+    cut = parser.add_argument_group("the cut file")
+    cut.add_argument("--svg", metavar="FILE.svg", help="also write the drawing as SVG (mm)")
+    cut.add_argument(
+        "--dxf-version", choices=list(DXF_VERSIONS), default="R2010", help="DXF version (default R2010)"
+    )
+    cut.add_argument("--no-tabs", action="store_true", help="no grip tabs at the stretch ends")
+    cut.add_argument("--tab-length", type=_length, default=15.0, metavar="MM",
+                     help="length of a grip tab along the stretch (default 15 mm)")
+    cut.add_argument("--tab-width", type=_length, metavar="MM",
+                     help="width of a grip tab (default 60 %% of the sheet's height, at most 30 mm)")
+    cut.add_argument("--clamp-hole", type=_length, metavar="D", help="a clamp hole of diameter D in each tab")
+    cut.add_argument("--kerf", type=_kerf, default=0.0, metavar="MM",
+                     help="laser kerf: the outline is offset outward by half of it (default 0)")
+    cut.add_argument("--stop-holes", type=_length, metavar="D", help="holes of diameter D at the cut ends")
+    cut.add_argument("--no-engrave", action="store_true", help="no engraved instructions")
+    rules = parser.add_argument_group("design rules and material")
+    rules.add_argument("--min-feature", type=_length, default=0.3, metavar="MM",
+                       help="smallest ribbon or boundary width the laser makes (default 0.3 mm)")
+    rules.add_argument("--min-cut", type=_length, default=1.0, metavar="MM",
+                       help="shortest cut; shorter ones are not made (default 1 mm)")
+    rules.add_argument("--sheet", type=_bed, default=(600.0, 400.0), metavar="WxH",
+                       help="the laser bed the sheet must fit, mm (default 600x400)")
+    rules.add_argument("--material", choices=list(MATERIALS), default="pet",
+                       help="sheet material (default pet: PET 127 um, the paper's)")
+    rules.add_argument("--thickness", type=_length, metavar="MM", help="sheet thickness (default: the material's)")
+    rules.add_argument("--allowable-strain", type=_length, metavar="F",
+                       help="largest bending strain allowed, a fraction (default: the material's)")
     parser.add_argument(
         "-q", "--quiet", action="store_true", help="print nothing on success, and no progress"
     )
@@ -142,18 +198,32 @@ def _run(args: argparse.Namespace) -> int:
     from .errors import OptionError
     from .files import MESH_FORMATS, check_output_path
     from .orient import parse_axis
+    from .material import material
     from .progress import Progress
+    from .rules import Rules
+    from .sheet import SheetOptions
 
     output = args.output or f"{Path(args.target).stem}.dxf"
-    outputs = [(output, "--output"), (args.report, "--report"), (args.predicted, "--predicted")]
+    outputs = [
+        (output, "--output"),
+        (args.report, "--report"),
+        (args.predicted, "--predicted"),
+        (args.svg, "--svg"),
+        (args.preview, "--preview"),
+    ]
     for path, option in outputs:
         if path is not None:
             check_output_path(path, option, no_clobber=args.no_clobber)
     if args.predicted is not None:
         if Path(args.predicted).suffix.lower() not in MESH_FORMATS:
             raise OptionError(f"--predicted: {args.predicted} must end in {' or '.join(MESH_FORMATS)}")
-        if args.no_check:
-            raise OptionError("--predicted needs the forward check; drop --no-check")
+    for path, option in ((args.predicted, "--predicted"), (args.preview, "--preview")):
+        if path is not None and args.no_check:
+            raise OptionError(f"{option} needs the forward check; drop --no-check")
+    if args.svg is not None and Path(args.svg).suffix.lower() != ".svg":
+        raise OptionError(f"--svg: {args.svg} must end in .svg")
+    if args.preview is not None and Path(args.preview).suffix.lower() != ".png":
+        raise OptionError(f"--preview: {args.preview} must end in .png")
     axis = None if args.stretch_axis is None else parse_axis(args.stretch_axis)
     cut = None if args.cut_plane is None else parse_axis(args.cut_plane, "--cut-plane")
     show = not args.quiet and sys.stderr.isatty()
@@ -171,9 +241,26 @@ def _run(args: argparse.Namespace) -> int:
             force=args.force,
             strict=args.strict,
             check=not args.no_check,
+            sheet=SheetOptions(
+                tabs=not args.no_tabs,
+                tab_length=args.tab_length,
+                tab_width=args.tab_width,
+                clamp_hole=args.clamp_hole,
+                kerf=args.kerf,
+                stop_holes=args.stop_holes,
+                engrave=not args.no_engrave,
+                name=Path(args.target).stem,
+            ),
+            rules=Rules(min_feature=args.min_feature, min_cut=args.min_cut, bed=args.sheet),
+            sheet_material=material(args.material, args.thickness, args.allowable_strain),
+            strict_strain=args.strict,
             progress=progress,
         )
-    result.write_dxf(output)
+    result.write_dxf(output, args.dxf_version)
+    if args.svg is not None:
+        result.write_svg(args.svg)
+    if args.preview is not None:
+        result.write_preview(args.preview)
     if args.report is not None:
         result.write_report(args.report)
     if args.predicted is not None:

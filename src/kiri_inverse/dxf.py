@@ -1,48 +1,79 @@
-"""Step 7: the laser-cut DXF.
+"""Step 8: the laser-cut files, DXF and SVG.
 
-R2010, millimetres (``$INSUNITS = 4``); layer ``OUTLINE`` holds the sheet outline as
-one closed LWPOLYLINE, layer ``CUTS`` one LINE per cut. The stretch axis is DXF X and
-the cuts are parallel to DXF Y. The document must pass ezdxf's audit.
+DXF: R2010 by default (or R2000, R12 for older software), millimetres
+(``$INSUNITS = 4`` where the version has it). Layers, coloured the way laser software
+maps colours to operations (MeerK40t's defaults: red cuts, blue engraves):
+
+- ``OUTLINE`` (red): the sheet outline as one closed LWPOLYLINE (a closed POLYLINE in R12);
+- ``CUTS`` (red): one LINE per cut, parallel to DXF Y; the stretch axis is DXF X;
+- ``HOLES`` (red): a CIRCLE per clamp or stop hole;
+- ``ENGRAVE`` (blue): the instructions, as TEXT.
+
+The document must pass ezdxf's audit. The SVG holds the same drawing, its width and
+height in mm, one user unit a millimetre, y up as in the DXF.
 """
 
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import TYPE_CHECKING
+from xml.sax.saxutils import escape
 
-from .errors import KiriError
+from .errors import KiriError, OptionError
 from .files import atomic_write
-from .pattern import Pattern
 
 if TYPE_CHECKING:
     from ezdxf.document import Drawing
 
-__all__ = ["LAYERS", "dxf_document", "write_dxf"]
+    from .sheet import Sheet
 
-#: Layer name -> ACI colour (red for the outline, blue for the cuts).
-LAYERS = {"OUTLINE": 1, "CUTS": 5}
+__all__ = ["DXF_VERSIONS", "LAYERS", "dxf_document", "svg_text", "write_dxf", "write_svg"]
+
+#: Layer name -> ACI colour: 1 red for what is cut, 5 blue for what is engraved.
+LAYERS = {"OUTLINE": 1, "CUTS": 1, "HOLES": 1, "ENGRAVE": 5}
+#: ACI colour -> SVG stroke.
+_RGB = {1: "#ff0000", 5: "#0000ff"}
+#: ``--dxf-version`` -> ezdxf's name of it.
+DXF_VERSIONS = {"R12": "R12", "R2000": "R2000", "R2010": "R2010"}
 
 
-def dxf_document(pattern: Pattern) -> Drawing:
-    """Build the DXF document of a pattern, audited.
+def dxf_document(sheet: Sheet, version: str = "R2010") -> Drawing:
+    """Build the DXF document of a sheet, audited.
 
     Raises
     ------
+    OptionError
+        An unknown version.
     KiriError
         When ezdxf's audit finds an error in the document.
     """
     import ezdxf
     from ezdxf import units
 
-    doc = ezdxf.new("R2010", setup=False, units=units.MM)
+    if version not in DXF_VERSIONS:
+        raise OptionError(f"--dxf-version: must be one of {', '.join(DXF_VERSIONS)}, not {version!r}")
+    doc = ezdxf.new(DXF_VERSIONS[version], setup=False, units=units.MM)
     doc.header["$MEASUREMENT"] = 1
     for name, colour in LAYERS.items():
         doc.layers.add(name, color=colour)
     msp = doc.modelspace()
-    msp.add_lwpolyline(pattern.outline.tolist(), close=True, dxfattribs={"layer": "OUTLINE"})
-    for start, end in pattern.cuts.tolist():
+    outline = sheet.outline.tolist()
+    if version == "R12":
+        msp.add_polyline2d(outline, close=True, dxfattribs={"layer": "OUTLINE"})
+    else:
+        msp.add_lwpolyline(outline, close=True, dxfattribs={"layer": "OUTLINE"})
+    for start, end in sheet.cuts.tolist():
         msp.add_line(start, end, dxfattribs={"layer": "CUTS"})
-    low, high = pattern.outline.min(axis=0), pattern.outline.max(axis=0)
+    for x, y, diameter in sheet.holes.tolist():
+        msp.add_circle((x, y), diameter / 2, dxfattribs={"layer": "HOLES"})
+    for text in sheet.texts:
+        msp.add_text(
+            text.words,
+            dxfattribs={"layer": "ENGRAVE", "height": text.height, "rotation": text.angle,
+                        "insert": (text.x, text.y)},
+        )
+    low, high = sheet.extents
     doc.header["$EXTMIN"] = (float(low[0]), float(low[1]), 0.0)
     doc.header["$EXTMAX"] = (float(high[0]), float(high[1]), 0.0)
     auditor = doc.audit()
@@ -51,7 +82,45 @@ def dxf_document(pattern: Pattern) -> Drawing:
     return doc
 
 
-def write_dxf(pattern: Pattern, path: str | os.PathLike[str]) -> None:
-    """Write a pattern as a DXF file, atomically."""
-    doc = dxf_document(pattern)
+def write_dxf(sheet: Sheet, path: str | os.PathLike[str], version: str = "R2010") -> None:
+    """Write a sheet as a DXF file, atomically."""
+    doc = dxf_document(sheet, version)
     atomic_write(path, lambda temporary: doc.saveas(temporary))
+
+
+def svg_text(sheet: Sheet) -> str:
+    """The sheet as an SVG document in millimetres (the same drawing as the DXF)."""
+    low, high = sheet.extents
+    width, height = high[0] - low[0], high[1] - low[1]
+    cut, engrave = _RGB[LAYERS["CUTS"]], _RGB[LAYERS["ENGRAVE"]]
+    points = " ".join(f"{x:.4f},{y:.4f}" for x, y in sheet.outline)
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.4f}mm" height="{height:.4f}mm" '
+        f'viewBox="0 0 {width:.4f} {height:.4f}">',
+        f'<g transform="translate({-low[0]:.4f} {high[1]:.4f}) scale(1 -1)" fill="none" '
+        f'stroke-width="0.1">',
+        f'<polygon id="outline" points="{points}" stroke="{cut}"/>',
+        f'<g id="cuts" stroke="{cut}">',
+        *(f'<line x1="{a[0]:.4f}" y1="{a[1]:.4f}" x2="{b[0]:.4f}" y2="{b[1]:.4f}"/>' for a, b in sheet.cuts),
+        "</g>",
+        f'<g id="holes" stroke="{cut}">',
+        *(f'<circle cx="{x:.4f}" cy="{y:.4f}" r="{d / 2:.4f}"/>' for x, y, d in sheet.holes),
+        "</g>",
+        f'<g id="engrave" fill="{engrave}" stroke="none" font-family="sans-serif">',
+        *(
+            f'<text transform="translate({t.x:.4f} {t.y:.4f}) rotate({t.angle:g}) scale(1 -1)" '
+            f'font-size="{t.height:.4f}">{escape(t.words)}</text>'
+            for t in sheet.texts
+        ),
+        "</g>",
+        "</g>",
+        "</svg>",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def write_svg(sheet: Sheet, path: str | os.PathLike[str]) -> None:
+    """Write :func:`svg_text` to a file, atomically."""
+    text = svg_text(sheet)
+    atomic_write(path, lambda temporary: Path(temporary).write_text(text, encoding="utf-8"))

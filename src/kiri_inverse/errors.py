@@ -9,6 +9,7 @@ from __future__ import annotations
 
 __all__ = [
     "EXIT_CODES",
+    "DesignRuleError",
     "InfeasibleError",
     "KiriError",
     "MeshError",
@@ -38,6 +39,10 @@ class InfeasibleError(KiriError, ValueError):
     """The target cannot be reached by elastica ribbons (Eq. 4 has no solution)."""
 
 
+class DesignRuleError(KiriError, ValueError):
+    """The sheet breaks a design rule of the laser or the material."""
+
+
 class OutputError(KiriError, OSError):
     """An output file cannot be written where it was asked to go."""
 
@@ -50,4 +55,5 @@ EXIT_CODES: dict[type[KiriError], int] = {
     InfeasibleError: 4,
     OutputError: 5,
     MeshError: 6,
+    DesignRuleError: 7,
 }

@@ -11,17 +11,18 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
-
-import numpy as np
-import numpy.typing as npt
+from typing import TYPE_CHECKING, Any
 
 from .errors import OutputError
 
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
 __all__ = ["atomic_write", "check_output_path", "write_json", "write_mesh"]
 
-#: Suffixes of the predicted-surface file.
-MESH_FORMATS = (".stl", ".ply")
+#: Suffixes of the predicted-surface file (PLY and GLB can carry vertex colours).
+MESH_FORMATS = (".stl", ".ply", ".glb")
 
 
 def check_output_path(path: str | os.PathLike[str], option: str, no_clobber: bool = False) -> Path:
@@ -79,9 +80,14 @@ def write_json(data: dict[str, Any], path: str | os.PathLike[str]) -> None:
 
 
 def write_mesh(
-    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], path: str | os.PathLike[str]
+    vertices: npt.NDArray[np.float64],
+    faces: npt.NDArray[np.intp],
+    path: str | os.PathLike[str],
+    colours: npt.NDArray[np.uint8] | None = None,
 ) -> None:
-    """Write a triangle mesh as STL or PLY (by the path's suffix), atomically.
+    """Write a triangle mesh as STL, PLY or GLB (by the path's suffix), atomically.
+
+    ``colours`` ``(n, 4)`` RGBA per vertex are kept in PLY and GLB (STL has none).
 
     Raises
     ------
@@ -94,5 +100,5 @@ def write_mesh(
         raise OutputError(f"{path}: the mesh format must be one of {', '.join(MESH_FORMATS)}")
     import trimesh
 
-    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    mesh = trimesh.Trimesh(vertices, faces, process=False, vertex_colors=colours)
     atomic_write(path, lambda temporary: mesh.export(temporary, file_type=suffix[1:]))

@@ -32,9 +32,8 @@ class Pattern:
     Attributes
     ----------
     boundary : (n, 2) float
-        Gamma^P, the bare precursor boundary, in the sheet frame (mm).
-    outline : (n, 2) float
-        The closed outline to cut (the boundary itself, until tabs are added).
+        Gamma^P, the bare precursor boundary, in the sheet frame (mm); the outline
+        cut is this with tabs and kerf (see :mod:`kiri_inverse.sheet`).
     inner : (p, 2) float
         Inner edge of the boundary ribbon.
     cuts : (c, 2, 2) float
@@ -46,7 +45,6 @@ class Pattern:
     """
 
     boundary: Array
-    outline: Array
     inner: Array
     cuts: Array
     ribbon_width: float
@@ -55,8 +53,8 @@ class Pattern:
 
     @property
     def size(self) -> tuple[float, float]:
-        """Width and height of the sheet (mm)."""
-        extent = self.outline.max(axis=0) - self.outline.min(axis=0)
+        """Width and height of the precursor (mm), without tabs."""
+        extent = self.boundary.max(axis=0) - self.boundary.min(axis=0)
         return float(extent[0]), float(extent[1])
 
     @property
@@ -67,9 +65,12 @@ class Pattern:
 
 
 def make_pattern(
-    precursor_boundary: Array, ribbon_width: float, boundary_width: float
+    precursor_boundary: Array, ribbon_width: float, boundary_width: float, min_cut: float = 0.0
 ) -> Pattern:
     """Lay out the sheet for a precursor boundary ``(n, 2)`` in the design frame.
+
+    A cut is made only where the inside of the boundary ribbon is at least ``min_cut``
+    long: nearer the sheet's ends the boundary ribbon is left whole.
 
     Raises
     ------
@@ -105,8 +106,8 @@ def make_pattern(
         x = centre[0] + (j + 0.5) * ribbon_width
         piece = LineString([(x, y0 - 1.0), (x, y1 + 1.0)]).intersection(inside)
         for line in getattr(piece, "geoms", [piece]):
-            if line.geom_type == "LineString" and line.length > 1e-9:
-                (xa, ya), (xb, yb) = line.coords[0], line.coords[-1]
+            if line.geom_type == "LineString" and line.length > max(min_cut, 1e-9):
+                (_, ya), (_, yb) = line.coords[0], line.coords[-1]
                 cuts.append([[x, min(ya, yb)], [x, max(ya, yb)]])
     if len(cuts) < 2:
         raise InfeasibleError(
@@ -116,7 +117,6 @@ def make_pattern(
         )
     return Pattern(
         boundary=boundary,
-        outline=boundary,
         inner=np.asarray(inside.exterior.coords)[:-1],
         cuts=np.asarray(cuts, dtype=float),
         ribbon_width=float(ribbon_width),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import time
+from pathlib import Path
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -20,18 +21,22 @@ import numpy as np
 import numpy.typing as npt
 
 from . import __version__
-from .check import Check, compare
+from .check import Check, colour_map, compare, surface_distance
 from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
-from .dxf import write_dxf
+from .dxf import write_dxf, write_svg
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
 from .files import write_json, write_mesh
 from .forward import Predicted, forward
 from .load import Mesh, load_mesh, mesh_from_arrays
 from .mapping import Precursor, map_eq4
-from .errors import OptionError
+from .errors import DesignRuleError, OptionError
+from .geometry import chords
 from .orient import Target, orient
+from .material import Material, RibbonStrain, material, ribbon_strain
 from .pattern import Pattern, make_pattern
+from .rules import Rules, check_rules
+from .sheet import Sheet, SheetOptions, make_sheet
 from .solid import open_surface
 
 __all__ = ["Design", "design"]
@@ -54,7 +59,15 @@ class Design:
     precursor : Precursor
         Eq. 4: eta_x, eta_y, Gamma^P and eps_re.
     pattern : Pattern
-        The sheet to cut.
+        The cut pattern (precursor boundary and cuts).
+    sheet : Sheet
+        What the laser cuts and engraves: the pattern with tabs, holes, kerf, text.
+    material : Material
+        The sheet material.
+    strain : RibbonStrain
+        Peak bending strain in the ribbons at eps_re.
+    rules : list of str
+        The design rules the sheet was checked against.
     predicted : Predicted or None
         The forward model's shape of the pattern at eps_re (None without the check).
     check : Check or None
@@ -70,6 +83,10 @@ class Design:
     fit: ElasticaFit
     precursor: Precursor
     pattern: Pattern
+    sheet: Sheet
+    material: Material
+    strain: RibbonStrain
+    rules: list[str]
     predicted: Predicted | None
     check: Check | None
     units: str
@@ -92,7 +109,7 @@ class Design:
 
     def report(self) -> dict[str, Any]:
         """The design as plain JSON-ready data (see the README for the fields)."""
-        width, height = self.pattern.size
+        width, height = self.sheet.size
         target = self.target
         return {
             "kiri_inverse_version": __version__,
@@ -116,6 +133,20 @@ class Design:
             "ribbon_width": self.pattern.ribbon_width,
             "boundary_width": self.pattern.boundary_width,
             "sheet_size_mm": [width, height],
+            "precursor_size_mm": list(self.pattern.size),
+            "sheet": {
+                "tabs": self.sheet.options.tabs,
+                "tab_length": self.sheet.options.tab_length if self.sheet.options.tabs else 0.0,
+                "tab_width": self.sheet.tab_width,
+                "clamp_holes": self.sheet.clamp_holes,
+                "stop_holes": len(self.sheet.holes) - self.sheet.clamp_holes,
+                "kerf": self.sheet.options.kerf,
+                "clamp_distance_mm": list(self.sheet.clamp_distance),
+                "engraving": [text.words for text in self.sheet.texts],
+                "design_rules": list(self.rules),
+            },
+            "material": dataclasses.asdict(self.material),
+            "ribbon_strain": {**dataclasses.asdict(self.strain), "exceeded": self.strain.exceeded},
             "target_length": target.length,
             "boundary_flatness": self.curves.boundary_flatness,
             "asymmetry": target.asymmetry,
@@ -125,14 +156,14 @@ class Design:
                 "origin": target.origin.tolist(),
             },
             "repairs": dict(target.repairs),
-            "precursor_boundary": self.pattern.boundary.tolist(),
+            "precursor_boundary": self.sheet.boundary.tolist(),
             "check": None if self.check is None else {"model": "affine", **self.check.as_dict()},
             "timings_s": dict(self.timings),
         }
 
     def summary(self) -> str:
         """A one-screen summary of the design."""
-        width, height = self.pattern.size
+        width, height = self.sheet.size
         target = self.target
         axis, up = (", ".join(f"{v:.3f}" for v in np.round(row, 3) + 0.0) for row in target.rotation[[0, 2]])
         lines = [
@@ -155,9 +186,16 @@ class Design:
             f"elastica    free fit k = {self.fit.k_fit:.4f}, RMS {self.fit.fit_rms:.3f} mm",
             f"Eq. 4       eta_x = {self.eta_x:.4f}   eta_y = {self.eta_y:.4f}   "
             f"eps_re = {self.eps_re:.4f}",
-            f"sheet       {width:.2f} x {height:.2f} mm, {len(self.pattern.stations)} ribbons, "
+            f"sheet       {width:.2f} x {height:.2f} mm as cut ({self.pattern.size[0]:.2f} x "
+            f"{self.pattern.size[1]:.2f} mm without tabs), {len(self.pattern.stations)} ribbons, "
             f"{len(self.pattern.cuts)} cuts (ribbon {self.pattern.ribbon_width:g} mm, "
             f"boundary {self.pattern.boundary_width:g} mm)",
+            f"clamps      {self.sheet.clamp_distance[0]:.2f} mm apart, stretched to "
+            f"{self.sheet.clamp_distance[1]:.2f} mm",
+            f"material    {self.material.name}: peak bending strain {100 * self.strain.worst:.2f} % "
+            f"in the shortest ribbon ({self.strain.worst_length:.1f} mm), "
+            f"{100 * self.strain.widest:.2f} % in the longest; allowable "
+            f"{100 * self.strain.allowable:.2f} %" + ("  ** EXCEEDED **" if self.strain.exceeded else ""),
         ]
         if self.check is not None:
             c, length = self.check, self.check.length
@@ -174,19 +212,37 @@ class Design:
             )
         return "\n".join(lines)
 
-    def write_dxf(self, path: str | os.PathLike[str]) -> None:
-        """Write the laser-cut DXF."""
-        write_dxf(self.pattern, path)
+    def write_dxf(self, path: str | os.PathLike[str], version: str = "R2010") -> None:
+        """Write the laser-cut DXF (``version`` R2010, R2000 or R12)."""
+        write_dxf(self.sheet, path, version)
+
+    def write_svg(self, path: str | os.PathLike[str]) -> None:
+        """Write the same drawing as SVG, in millimetres."""
+        write_svg(self.sheet, path)
 
     def write_report(self, path: str | os.PathLike[str]) -> None:
         """Write :meth:`report` as JSON."""
         write_json(self.report(), path)
 
-    def write_predicted(self, path: str | os.PathLike[str]) -> None:
-        """Write the predicted surface (design frame, mm) as STL or PLY."""
+    def deviation(self) -> npt.NDArray[np.float64]:
+        """Distance (mm) from each vertex of the predicted surface to the target."""
         if self.predicted is None:
-            raise ValueError("this design was made without the forward check")
-        write_mesh(self.predicted.vertices, self.predicted.faces, path)
+            raise OptionError("this design was made without the forward check")
+        return surface_distance(self.predicted.vertices, self.target.vertices, self.target.faces)
+
+    def write_predicted(self, path: str | os.PathLike[str]) -> None:
+        """Write the predicted surface (design frame, mm): STL, or PLY or GLB coloured by
+        :meth:`deviation` (blue 0 -> yellow -> red at the largest)."""
+        if self.predicted is None:
+            raise OptionError("this design was made without the forward check")
+        colours = None if str(path).lower().endswith(".stl") else colour_map(self.deviation())
+        write_mesh(self.predicted.vertices, self.predicted.faces, path, colours)
+
+    def write_preview(self, path: str | os.PathLike[str]) -> None:
+        """Draw the flat pattern, the three views and the deviation map as PNG."""
+        from .preview import draw_preview
+
+        draw_preview(self, path, self.deviation())
 
 
 def _as_mesh(target: TargetLike, units: str, scale: float, strict: bool) -> Mesh:
@@ -215,6 +271,10 @@ def design(
     force: bool = False,
     strict: bool = False,
     check: bool = True,
+    sheet: SheetOptions | None = None,
+    rules: Rules | None = None,
+    sheet_material: Material | None = None,
+    strict_strain: bool = False,
     progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
@@ -249,6 +309,15 @@ def design(
         Refuse a mesh in several pieces instead of using the largest.
     check : bool
         Run the forward check (the predicted shape and its distance to the target).
+    sheet : SheetOptions, optional
+        Tabs, holes, kerf and engraving (default: tabs, engraving, no kerf).
+    rules : Rules, optional
+        The design rules the sheet must pass (default: 0.3 mm features, 1 mm cuts,
+        a 600 x 400 mm bed). Cuts shorter than ``rules.min_cut`` are not made.
+    sheet_material : Material, optional
+        The sheet's material (default PET 127 um, the paper's).
+    strict_strain : bool
+        Refuse a design whose ribbons bend past the material's allowable strain.
     progress : callable, optional
         Called with each step's name (``"load"``, ``"open"``, ``"orient"``,
         ``"extract"``, ``"fit"``, ``"map"``, ``"pattern"``, ``"forward"``, ``"check"``)
@@ -258,8 +327,14 @@ def design(
     ------
     KiriError
         Its subclasses say what is wrong: ``MeshError`` (the target),
-        ``OptionError`` (an argument), ``InfeasibleError`` (no sheet reaches it).
+        ``OptionError`` (an argument), ``InfeasibleError`` (no sheet reaches it),
+        ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_strain``
+        bends too far).
     """
+    rules = rules or Rules()
+    sheet_material = sheet_material or material()
+    name = Path(target).stem if isinstance(target, str | os.PathLike) else "kiri-inverse"
+    sheet_options = sheet or SheetOptions(name=name)
     clock = _Clock(progress)
     with clock("load"):
         mesh = _as_mesh(target, units, scale, strict)
@@ -284,7 +359,18 @@ def design(
     with clock("map"):
         precursor = map_eq4(curves.boundary, fit.length, fit.chord)
     with clock("pattern"):
-        pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width)
+        pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
+    with clock("sheet"):
+        laid_out = make_sheet(pattern, precursor.eps_re, sheet_options)
+        checked = check_rules(laid_out, rules)
+        lengths = np.subtract(*chords(pattern.boundary, pattern.stations)[::-1])
+        strain = ribbon_strain(lengths, pattern.stations + laid_out.offset[0], fit.k, sheet_material)
+        if strict_strain and strain.exceeded:
+            raise DesignRuleError(
+                f"the shortest ribbon ({strain.worst_length:.1f} mm) bends to a peak strain of "
+                f"{100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
+                f"{sheet_material.name} (--strict-strain)"
+            )
     predicted = result = None
     if check:
         with clock("forward"):
@@ -305,6 +391,10 @@ def design(
         fit=fit,
         precursor=precursor,
         pattern=pattern,
+        sheet=laid_out,
+        material=sheet_material,
+        strain=strain,
+        rules=checked,
         predicted=predicted,
         check=result,
         units=units,

@@ -22,6 +22,7 @@ LABELS = {
     "fit": "fitting the elastica",
     "map": "mapping (Eq. 4)",
     "pattern": "laying out the cuts",
+    "sheet": "checking the design rules",
     "forward": "predicting the shape",
     "check": "comparing with the target",
 }

@@ -1,0 +1,125 @@
+"""Pictures of a design (matplotlib): the flat pattern and the paper's three views.
+
+One PNG with
+
+- the flat pattern as cut, with its dimensions and the strain to stretch it by;
+- the three views of the paper's Fig. 2, target and predicted overlaid: the front view
+  (the backbone B, in the xz plane), the top view (the boundary Gamma, xy) and the
+  side view (the representative ribbon at the geodesic's station, yz);
+- the deviation map: the predicted surface seen from above, coloured by its distance
+  to the target.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .files import atomic_write
+from .geometry import boundary_loops
+
+if TYPE_CHECKING:
+    from .pipeline import Design
+
+__all__ = ["draw_preview"]
+
+TARGET, PREDICTED = "#1f77b4", "#d62728"
+
+
+def draw_preview(design: Design, path: str | os.PathLike[str], deviation: np.ndarray) -> None:
+    """Draw ``design`` to a PNG at ``path``; ``deviation`` is per predicted vertex (mm)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.tri import Triangulation
+
+    predicted, sheet, curves = design.predicted, design.sheet, design.curves
+    assert predicted is not None
+    figure = plt.figure(figsize=(15, 8.5), dpi=110)
+    grid = figure.add_gridspec(2, 3, width_ratios=[1.25, 1, 1])
+    figure.suptitle(
+        f"{sheet.options.name}: eta_x = {design.eta_x:.4f}, eta_y = {design.eta_y:.4f}, "
+        f"stretch by eps_re = {design.eps_re:.4f}",
+        fontsize=13,
+    )
+
+    flat = figure.add_subplot(grid[:, 0])
+    outline = np.vstack([sheet.outline, sheet.outline[:1]])
+    flat.plot(*outline.T, color="k", lw=0.8)
+    for start, end in sheet.cuts:
+        flat.plot([start[0], end[0]], [start[1], end[1]], color="#d62728", lw=0.5)
+    for x, y, diameter in sheet.holes:
+        flat.add_patch(plt.Circle((x, y), diameter / 2, fill=False, color="#d62728", lw=0.5))
+    for text in sheet.texts:
+        flat.text(text.x, text.y, text.words, rotation=text.angle, fontsize=5, color="#1f3fbf",
+                  rotation_mode="anchor", ha="left", va="bottom")
+    width, height = sheet.size
+    low, high = sheet.outline.min(axis=0), sheet.outline.max(axis=0)
+    _dimension(flat, (low[0], high[1] + 4), (high[0], high[1] + 4), f"{width:.1f} mm")
+    _dimension(flat, (low[0] - 4, low[1]), (low[0] - 4, high[1]), f"{height:.1f} mm", vertical=True)
+    before, after = sheet.clamp_distance
+    flat.set_title(
+        f"flat pattern: {len(sheet.cuts)} cuts, ribbons {sheet.pattern.ribbon_width:g} mm, "
+        f"boundary {sheet.pattern.boundary_width:g} mm\nstretch along X: clamps {before:.1f} -> {after:.1f} mm",
+        fontsize=10,
+    )
+    flat.set_aspect("equal")
+    flat.margins(0.08)
+    flat.set_xlabel("x (mm)")
+    flat.set_ylabel("y (mm)")
+
+    front = figure.add_subplot(grid[0, 1])
+    front.plot(curves.backbone[:, 0], curves.backbone[:, 2], color=TARGET, label="target B")
+    front.plot(predicted.backbone[:, 0], predicted.backbone[:, 2], "o-", ms=2, color=PREDICTED, label="predicted")
+    _view(front, "front view: backbone", "x (mm)", "z (mm)")
+
+    top = figure.add_subplot(grid[0, 2])
+    gamma = np.vstack([curves.boundary, curves.boundary[:1]])
+    top.plot(*gamma.T, color=TARGET, label="target Gamma")
+    for loop in boundary_loops(predicted.faces):
+        ring = predicted.vertices[np.append(loop, loop[0]), :2]
+        top.plot(*ring.T, "--", color=PREDICTED, label="predicted")
+    _view(top, "top view: boundary", "x (mm)", "y (mm)")
+
+    side = figure.add_subplot(grid[1, 1])
+    side.plot(curves.geodesic[:, 1], curves.geodesic[:, 2], color=TARGET, label=f"target G at x = {curves.station:.1f}")
+    row = int(np.argmin(np.abs(predicted.backbone[:, 0] - curves.station)))
+    samples = (len(predicted.vertices) - 2) // len(predicted.stations)
+    ribbon = predicted.vertices[row * samples : (row + 1) * samples]
+    side.plot(ribbon[:, 1], ribbon[:, 2], "--", color=PREDICTED, label=f"predicted ribbon, k = {predicted.k:.3f}")
+    _view(side, "side view: representative ribbon", "y (mm)", "z (mm)")
+
+    deviation_axes = figure.add_subplot(grid[1, 2])
+    mesh = Triangulation(predicted.vertices[:, 0], predicted.vertices[:, 1], predicted.faces)
+    shade = deviation_axes.tripcolor(mesh, deviation, shading="gouraud", cmap="viridis")
+    figure.colorbar(shade, ax=deviation_axes, label="distance to target (mm)", shrink=0.85)
+    deviation_axes.set_title(
+        f"deviation: RMS {design.check.to_predicted_rms:.2f} mm, max {deviation.max():.2f} mm"
+        if design.check is not None else "deviation",
+        fontsize=10,
+    )
+    deviation_axes.set_aspect("equal")
+    deviation_axes.set_xlabel("x (mm)")
+    deviation_axes.set_ylabel("y (mm)")
+    figure.tight_layout()
+    atomic_write(path, lambda temporary: figure.savefig(temporary, format="png"))
+    plt.close(figure)
+
+
+def _view(axes, title: str, xlabel: str, ylabel: str) -> None:  # noqa: ANN001 - matplotlib Axes
+    axes.set_title(title, fontsize=10)
+    axes.set_aspect("equal")
+    axes.set_xlabel(xlabel)
+    axes.set_ylabel(ylabel)
+    axes.legend(fontsize=7, loc="best")
+    axes.grid(alpha=0.3)
+
+
+def _dimension(axes, start, end, label: str, vertical: bool = False) -> None:  # noqa: ANN001
+    axes.annotate("", xy=end, xytext=start, arrowprops={"arrowstyle": "<->", "lw": 0.7})
+    middle = ((start[0] + end[0]) / 2, (start[1] + end[1]) / 2)
+    axes.text(*middle, label, rotation=90 if vertical else 0, ha="right" if vertical else "center",
+              va="center" if vertical else "bottom", fontsize=8)
