@@ -155,11 +155,20 @@ def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], np
     order) and ``group[i]`` the group of key ``i``. One argsort: numpy's ``unique``
     with ``return_inverse`` is several times slower on large arrays.
     """
-    order = np.argsort(keys)
-    ordered = keys[order]
-    start = np.ones(len(keys), dtype=bool)
+    count = len(keys)
+    index_bits = max(int(count - 1).bit_length(), 1)
+    if keys.size and int(keys.min()) >= 0 and int(keys.max()).bit_length() + index_bits <= 63:
+        # Small keys: sort them with their index packed in (a plain sort is several times
+        # faster than an argsort).
+        packed = np.sort((keys.astype(np.int64) << index_bits) | np.arange(count, dtype=np.int64))
+        order = (packed & ((1 << index_bits) - 1)).astype(np.intp)
+        ordered = packed >> index_bits
+    else:
+        order = np.argsort(keys)
+        ordered = keys[order]
+    start = np.ones(count, dtype=bool)
     start[1:] = ordered[1:] != ordered[:-1]
-    group = np.empty(len(keys), dtype=np.intp)
+    group = np.empty(count, dtype=np.intp)
     group[order] = np.cumsum(start) - 1
     return order[start], group
 

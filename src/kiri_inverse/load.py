@@ -196,7 +196,7 @@ def _clean(
 
 
 def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]] | None:
-    """Read a binary STL as a vertex soup, or return None for an ASCII one.
+    """Read a binary STL, its bit-identical vertices joined, or return None for an ASCII one.
 
     Raises
     ------
@@ -208,8 +208,13 @@ def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[n
         count = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0])
         if len(data) == 84 + 50 * count:
             record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
-            corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"]
-            return corners.reshape(-1, 3).astype(float), np.arange(3 * count).reshape(-1, 3)
+            corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"].reshape(-1, 3)
+            # An STL stores each vertex once per face, bit for bit: join those copies first.
+            bits = np.ascontiguousarray(corners).view(np.uint32).astype(np.uint64)
+            first, group = group_equal(hash_rows(bits))
+            if np.array_equal(bits[first[group]], bits):
+                return corners[first].astype(float), group.reshape(-1, 3)
+            return corners.astype(float), np.arange(3 * count).reshape(-1, 3)
     if data.lstrip()[:5].lower() == b"solid":
         return None  # ASCII: trimesh reads it
     if len(data) >= 84:
