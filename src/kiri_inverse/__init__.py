@@ -21,6 +21,7 @@ _EXPORTS = {
     "Design": "pipeline",
     "design": "pipeline",
     "KiriError": "errors",
+    "DesignRuleError": "errors",
     "MeshError": "errors",
     "OptionError": "errors",
     "InfeasibleError": "errors",
@@ -38,7 +39,14 @@ __all__ = ["__version__", *sorted(_EXPORTS)]
 if TYPE_CHECKING:
     from .pipeline import Design, design
     from .dxf import write_dxf
-    from .errors import InfeasibleError, KiriError, MeshError, OptionError, OutputError
+    from .errors import (
+        DesignRuleError,
+        InfeasibleError,
+        KiriError,
+        MeshError,
+        OptionError,
+        OutputError,
+    )
     from .forward import Predicted, forward
     from .load import load_mesh
     from .pattern import Pattern, make_pattern

@@ -74,8 +74,12 @@ def dxf_document(sheet: Sheet, version: str = "R2010") -> Drawing:
                         "insert": (text.x, text.y)},
         )
     low, high = sheet.extents
-    doc.header["$EXTMIN"] = (float(low[0]), float(low[1]), 0.0)
-    doc.header["$EXTMAX"] = (float(high[0]), float(high[1]), 0.0)
+    # ezdxf copies the model space's extents into $EXTMIN and $EXTMAX when it saves, but
+    # only when they are not the origin (a zero vector is false), so set both.
+    extents = {"$EXTMIN": (float(low[0]), float(low[1]), 0.0), "$EXTMAX": (float(high[0]), float(high[1]), 0.0)}
+    msp.dxf.extmin, msp.dxf.extmax = extents["$EXTMIN"], extents["$EXTMAX"]
+    for name, corner in extents.items():
+        doc.header[name] = corner
     auditor = doc.audit()
     if auditor.has_errors:
         raise KiriError(f"the DXF failed ezdxf's audit: {auditor.errors[0]}")
