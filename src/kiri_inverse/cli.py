@@ -79,7 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=(
             "Design a kirigami sheet that, stretched uniaxially, pops up into TARGET "
             "(Hong et al., Nat. Commun. 13, 530, 2022). Writes a laser-cut DXF and "
-            "prints a summary."
+            "prints a summary. Other commands: 'kiri-inverse forward --help'."
         ),
     )
     parser.add_argument("target", metavar="TARGET", help="target surface: STL, OBJ, PLY or OFF")
@@ -272,16 +272,77 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def build_forward_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``kiri-inverse forward``."""
+    parser = _Parser(
+        prog=f"{PROG} forward",
+        description="Predict the shape a precursor takes when stretched by a strain (the affine "
+        "model), with its curvature. PRECURSOR is a DXF written by kiri-inverse or a primitive: "
+        "circle:D, ellipse:WxH, rectangle:WxH, biconcave:WxH:R (mm).",
+    )
+    parser.add_argument("precursor", metavar="PRECURSOR")
+    parser.add_argument("--strain", type=_length, required=True, metavar="EPS", help="the uniaxial strain")
+    parser.add_argument("-o", "--output", metavar="SHAPE", help="the predicted shape: .stl, or .ply/.glb coloured "
+                        "by Gaussian curvature (default: PRECURSOR's name with -shape.stl, here)")
+    parser.add_argument("--report", metavar="FILE.json", help="also write the shape's figures as JSON")
+    parser.add_argument("--preview", metavar="FILE.png", help="also draw the shape coloured by K and its views")
+    parser.add_argument("--ribbon-width", type=_length, metavar="MM",
+                        help=f"for a primitive: pitch of the cuts (default {RIBBON_WIDTH} mm)")
+    parser.add_argument("--boundary-width", type=_length, metavar="MM",
+                        help=f"for a primitive: width of the boundary ribbon (default {BOUNDARY_WIDTH} mm)")
+    parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    return parser
+
+
+def _run_forward(args: argparse.Namespace) -> int:
+    from .errors import OptionError
+    from .files import MESH_FORMATS, check_output_path
+    from .forward_design import forward_design
+
+    stem = Path(args.precursor).stem if args.precursor.lower().endswith(".dxf") else args.precursor.split(":")[0]
+    output = args.output or f"{stem}-shape.stl"
+    outputs = [(output, "--output"), (args.report, "--report"), (args.preview, "--preview")]
+    for path, option in outputs:
+        if path is not None:
+            check_output_path(path, option, no_clobber=args.no_clobber)
+    if Path(output).suffix.lower() not in MESH_FORMATS:
+        raise OptionError(f"--output: {output} must end in {' or '.join(MESH_FORMATS)}")
+    result = forward_design(
+        args.precursor, args.strain, ribbon_width=args.ribbon_width, boundary_width=args.boundary_width
+    )
+    result.write_mesh(output)
+    if args.report is not None:
+        result.write_report(args.report)
+    if args.preview is not None:
+        result.write_preview(args.preview)
+    if not args.quiet:
+        print(result.summary())  # noqa: T201 - the CLI's output
+        print(f"wrote       {', '.join(path for path, _ in outputs if path is not None)}")  # noqa: T201
+    return 0
+
+
+#: Subcommands: name -> (parser, handler). Without one, the command designs a sheet.
+_COMMANDS = {"forward": (build_forward_parser, _run_forward)}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    build, run = _COMMANDS.get(argv[0], (None, None)) if argv else (None, None)
+    if build is not None:
+        argv = argv[1:]
+    else:
+        build, run = build_parser, _run
     try:
-        args = build_parser().parse_args(argv)
+        args = build().parse_args(argv)
     except SystemExit as stop:  # --help, --version, or a usage error already printed
         return int(stop.code or 0)
     from .errors import EXIT_CODES, KiriError
 
     try:
-        return _run(args)
+        return run(args)
     except KiriError as error:
         if args.debug:
             raise

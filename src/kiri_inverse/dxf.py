@@ -16,19 +16,31 @@ height in mm, one user unit a millimetre, y up as in the DXF.
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape
 
-from .errors import KiriError, OptionError
+from .errors import KiriError, MeshError, OptionError, TargetFileError
 from .files import atomic_write
 
 if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
     from ezdxf.document import Drawing
 
     from .sheet import Sheet
 
-__all__ = ["DXF_VERSIONS", "LAYERS", "dxf_document", "svg_text", "write_dxf", "write_svg"]
+__all__ = [
+    "DXF_VERSIONS",
+    "LAYERS",
+    "ReadBack",
+    "dxf_document",
+    "read_dxf",
+    "svg_text",
+    "write_dxf",
+    "write_svg",
+]
 
 #: Layer name -> ACI colour: 1 red for what is cut, 5 blue for what is engraved.
 LAYERS = {"OUTLINE": 1, "CUTS": 1, "HOLES": 1, "ENGRAVE": 5}
@@ -73,6 +85,8 @@ def dxf_document(sheet: Sheet, version: str = "R2010") -> Drawing:
             dxfattribs={"layer": "ENGRAVE", "height": text.height, "rotation": text.angle,
                         "insert": (text.x, text.y)},
         )
+    if version != "R12":  # R12 has no OBJECTS section: its files are read back by their outline
+        _store_precursor(doc, sheet)
     low, high = sheet.extents
     # ezdxf copies the model space's extents into $EXTMIN and $EXTMAX when it saves, but
     # only when they are not the origin (a zero vector is false), so set both.
@@ -84,6 +98,91 @@ def dxf_document(sheet: Sheet, version: str = "R2010") -> Drawing:
     if auditor.has_errors:
         raise KiriError(f"the DXF failed ezdxf's audit: {auditor.errors[0]}")
     return doc
+
+
+#: Name of the XRECORD that holds the bare precursor, invisible to laser software.
+XRECORD = "KIRI_INVERSE_PRECURSOR"
+
+
+def _store_precursor(doc: Drawing, sheet: Sheet) -> None:
+    """Keep the bare precursor boundary and the widths in the DXF, for ``forward``."""
+    record = doc.rootdict.add_xrecord(XRECORD)
+    pattern = sheet.pattern
+    tags = [(1, "kiri-inverse precursor"), (40, pattern.ribbon_width), (41, pattern.boundary_width)]
+    tags += [(10, (float(x), float(y), 0.0)) for x, y in sheet.boundary]
+    record.reset(tags)
+
+
+@dataclass(frozen=True)
+class ReadBack:
+    """What :func:`read_dxf` finds in a DXF (sheet frame, mm).
+
+    Attributes
+    ----------
+    boundary : (n, 2) float
+        The bare precursor boundary: kiri-inverse's record of it, or else the outline.
+    cuts : (c, 2, 2) float
+        The LINEs on layer CUTS (or, without such a layer, every LINE).
+    ribbon_width, boundary_width : float or None
+        As designed, when the file says.
+    recorded : bool
+        Whether the boundary came from kiri-inverse's record.
+    """
+
+    boundary: npt.NDArray[np.float64]
+    cuts: npt.NDArray[np.float64]
+    ribbon_width: float | None
+    boundary_width: float | None
+    recorded: bool
+
+    @property
+    def stations(self) -> npt.NDArray[np.float64]:
+        """x of the discrete ribbons: midway between neighbouring cuts."""
+        from .geometry import ribbon_stations
+
+        return ribbon_stations(self.cuts)
+
+
+def read_dxf(path: str | os.PathLike[str]) -> ReadBack:
+    """Read a precursor back from a DXF written by kiri-inverse (or one like it).
+
+    Raises
+    ------
+    TargetFileError
+        The file is missing or not a DXF.
+    MeshError
+        It holds no closed outline, or fewer than two parallel cuts.
+    """
+    import ezdxf
+    import numpy as np
+
+    path = Path(path)
+    if not path.is_file():
+        raise TargetFileError(f"{path}: no such file")
+    try:
+        doc = ezdxf.readfile(path)
+    except (OSError, ezdxf.DXFError) as error:
+        raise TargetFileError(f"{path}: cannot be read as DXF ({error})") from None
+    record = doc.rootdict.get(XRECORD) if doc.dxfversion > "AC1009" else None
+    msp = doc.modelspace()
+    widths: list[float | None] = [None, None]
+    if record is not None:
+        tags = list(record.tags)
+        widths = [float(value) for code, value in tags if code in (40, 41)][:2]
+        boundary = np.array([tuple(value)[:2] for code, value in tags if code == 10], dtype=float)
+    else:
+        outlines = [e for e in msp.query("LWPOLYLINE POLYLINE") if e.is_closed]
+        preferred = [e for e in outlines if e.dxf.layer == "OUTLINE"] or outlines
+        if not preferred:
+            raise MeshError(f"{path}: no closed outline (LWPOLYLINE or POLYLINE) in the file")
+        boundary = np.array([tuple(p)[:2] for p in preferred[0].points()] if preferred[0].dxftype() == "POLYLINE"
+                            else [p[:2] for p in preferred[0].get_points("xy")], dtype=float)
+    lines = msp.query("LINE[layer=='CUTS']") or msp.query("LINE")
+    cuts = np.array([[tuple(line.dxf.start)[:2], tuple(line.dxf.end)[:2]] for line in lines], dtype=float).reshape(-1, 2, 2)
+    if len(cuts) < 2 or not np.allclose(cuts[:, 0, 0], cuts[:, 1, 0], atol=1e-6):
+        raise MeshError(f"{path}: needs at least two cuts parallel to DXF Y (found {len(cuts)} lines)")
+    return ReadBack(boundary=boundary, cuts=cuts, ribbon_width=widths[0], boundary_width=widths[1],
+                    recorded=record is not None)
 
 
 def write_dxf(sheet: Sheet, path: str | os.PathLike[str], version: str = "R2010") -> None:

@@ -49,6 +49,8 @@ class Predicted:
         Each ribbon's tilt ``a`` from the sheet plane (radians).
     backbone : (q, 3) float
         The ribbons' midpoints.
+    ribbons : (q, s, 3) float
+        The points of each ribbon, from its end at low y to the one at high y.
     k, r, eps : float
         The common modulus, chord ratio and the strain.
     """
@@ -60,6 +62,7 @@ class Predicted:
     rises: Array
     tilts: Array
     backbone: Array
+    ribbons: Array
     k: float
     r: float
     eps: float
@@ -81,6 +84,7 @@ def forward(
     eps: float,
     centre: Array | None = None,
     samples: int = RIBBON_SAMPLES,
+    pop: npt.ArrayLike | None = None,
 ) -> Predicted:
     """Predict the shape of a precursor stretched by ``eps`` along x.
 
@@ -97,6 +101,9 @@ def forward(
         boundary's bounding box.
     samples : int
         Points along each ribbon.
+    pop : (q,) float, optional
+        +1 where a ribbon pops up (towards +z), -1 where it pops down (the bistable
+        state, mirrored through the sheet's plane); default all up.
 
     Raises
     ------
@@ -107,7 +114,10 @@ def forward(
     if centre is None:
         centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
     loop = boundary - centre
-    u = np.sort(np.asarray(stations, dtype=float) - centre[0])
+    stations = np.asarray(stations, dtype=float)
+    order = np.argsort(stations)
+    u = stations[order] - centre[0]
+    pop = np.ones(len(u)) if pop is None else np.sign(np.asarray(pop, dtype=float))[order]
     stretch = 1.0 + eps
     r = perimeter_preserving_scale(loop, stretch, fixed_axis=0)
     if not eps > 0 or not 0.0 < r < 1.0:
@@ -118,7 +128,7 @@ def forward(
     k = modulus_from_chord_ratio(r)
     x_low, x_high = loop[:, 0].min(), loop[:, 0].max()
     inside = (u > x_low) & (u < x_high)
-    u = u[inside]
+    u, pop = u[inside], pop[inside]
     span = x_high - x_low
     low, high = chords(loop, u)
     length = high - low
@@ -136,23 +146,81 @@ def forward(
         [
             f[:, None] + length[:, None] * w1[None, :] * cos_tilt[:, None],
             y_mid[:, None] + length[:, None] * y1[None, :],
-            length[:, None] * w1[None, :] * np.sin(tilt)[:, None],
+            (pop * length)[:, None] * w1[None, :] * np.sin(tilt)[:, None],
         ],
         axis=-1,
     )
-    scale = np.array([stretch, r])
-    ends = [np.append(loop[np.argmin(loop[:, 0])] * scale, 0.0), np.append(loop[np.argmax(loop[:, 0])] * scale, 0.0)]
-    vertices, faces = rows_to_mesh(rows, ends[0], ends[1])
-    backbone = np.column_stack([f + amplitude * cos_tilt, y_mid, amplitude * np.sin(tilt)])
+    vertices, faces = _close_ends(rows, loop, stretch, r, samples)
+    backbone = np.column_stack([f + amplitude * cos_tilt, y_mid, pop * amplitude * np.sin(tilt)])
     return Predicted(
         vertices=vertices,
         faces=faces,
         stations=u,
         lengths=length,
-        rises=amplitude,
+        rises=pop * amplitude,
         tilts=tilt,
         backbone=backbone,
+        ribbons=rows,
         k=k,
         r=r,
         eps=float(eps),
     )
+
+
+def _close_ends(
+    rows: Array, loop: Array, stretch: float, r: float, samples: int
+) -> tuple[Array, npt.NDArray[np.intp]]:
+    """Mesh the ribbon rows, closed at each end of the sheet by its boundary there.
+
+    A straight end (a rectangle's side) is the boundary ribbon across it, which stays
+    straight and flat. Any other end is the part of the sheet beyond the outermost
+    ribbon: its boundary, mapped by the stretch like all of it, is joined to that
+    ribbon by a fan from the boundary's extreme point.
+    """
+    span = float(np.ptp(loop[:, 0]))
+    scale = np.array([stretch, r])
+    caps: list[Array | None] = []
+    for x_end in (loop[:, 0].min(), loop[:, 0].max()):
+        on_end = loop[np.abs(loop[:, 0] - x_end) <= 1e-9 * span, 1]
+        if np.ptp(on_end) > 1e-6 * span:
+            y = r * np.linspace(on_end.min(), on_end.max(), samples)
+            caps.append(np.column_stack([np.full(samples, stretch * x_end), y, np.zeros(samples)]))
+        else:
+            caps.append(None)
+    stack = [cap[None] for cap in caps[:1] if cap is not None] + [rows]
+    stack += [cap[None] for cap in caps[1:] if cap is not None]
+    grid = np.concatenate(stack)
+    vertices, faces = rows_to_mesh(grid, None, None)
+    vertices, faces = [vertices], [faces]
+    count = len(vertices[0])
+    q, s = grid.shape[:2]
+    for end, cap in enumerate(caps):
+        if cap is not None:
+            continue
+        # The boundary beyond the outermost ribbon, in the loop's counter-clockwise order.
+        edge_x = rows[0 if end == 0 else -1, 0, 0] / stretch
+        beyond = loop[:, 0] < edge_x - 1e-9 * span if end == 0 else loop[:, 0] > edge_x + 1e-9 * span
+        index = np.flatnonzero(beyond)
+        if len(index):
+            gap = np.flatnonzero(np.diff(index) > 1)
+            index = np.roll(index, -(gap[0] + 1)) if len(gap) else index
+        run = loop[index] * scale
+        tip = int(np.argmin(run[:, 0]) if end == 0 else np.argmax(run[:, 0])) if len(run) else -1
+        row = np.arange(s) if end == 0 else np.arange(s)[::-1]
+        row = row + (0 if end == 0 else (q - 1) * s)
+        if tip < 0:  # nothing beyond: a fan to the outermost ribbon's end points' middle
+            apex = np.append(0.5 * (grid[0 if end == 0 else -1, 0, :2] + grid[0 if end == 0 else -1, -1, :2]), 0.0)
+            after, before = np.empty((0, 2)), np.empty((0, 2))
+        else:
+            apex = np.append(run[tip], 0.0)
+            after, before = run[tip + 1 :], run[:tip]
+        points = np.concatenate([after, before])
+        new = np.column_stack([points, np.zeros(len(points))])
+        apex_index = count
+        after_index = count + 1 + np.arange(len(after))
+        before_index = count + 1 + len(after) + np.arange(len(before))
+        chain = np.concatenate([after_index, row, before_index])
+        vertices += [apex[None], new]
+        faces.append(np.column_stack([np.full(len(chain) - 1, apex_index), chain[:-1], chain[1:]]))
+        count += 1 + len(new)
+    return np.concatenate(vertices), np.concatenate(faces).astype(np.intp)

@@ -26,6 +26,7 @@ __all__ = [
     "plane_section",
     "perimeter_preserving_scale",
     "point_polyline_distance",
+    "ribbon_stations",
     "rows_to_mesh",
     "polyline_length",
     "sample_surface",
@@ -342,19 +343,33 @@ def plane_section(vertices: Array, faces: npt.NDArray[np.intp], axis: int) -> Ar
     return np.take_along_axis(points, order[:, :, None], axis=1)
 
 
-def rows_to_mesh(rows: Array, start: Array, end: Array) -> tuple[Array, npt.NDArray[np.intp]]:
-    """Join rows of points ``(q, s, 3)`` into a triangle mesh closed by two apexes.
+def ribbon_stations(cuts: Array) -> Array:
+    """x of the discrete ribbons of parallel cuts ``(c, 2, 2)``: midway between neighbouring cuts."""
+    x = np.unique(np.round(cuts[:, 0, 0], 9))
+    return 0.5 * (x[1:] + x[:-1])
+
+
+def rows_to_mesh(
+    rows: Array, start: Array | None, end: Array | None
+) -> tuple[Array, npt.NDArray[np.intp]]:
+    """Join rows of points ``(q, s, 3)`` into a triangle mesh, optionally closed by apexes.
 
     Row ``i`` is joined to row ``i + 1`` by two triangles per quad; the first row is
-    joined to the point ``start`` and the last to ``end`` by fans. Faces run the same
-    way round throughout.
+    joined to the point ``start`` and the last to ``end`` by fans (None: left open).
+    Faces run the same way round throughout.
     """
     q, s, _ = rows.shape
     grid = np.arange(q * s).reshape(q, s)
     a, b = grid[:-1, :-1].ravel(), grid[:-1, 1:].ravel()
     c, d = grid[1:, :-1].ravel(), grid[1:, 1:].ravel()
-    first = np.column_stack([np.full(s - 1, q * s), grid[0, :-1], grid[0, 1:]])
-    last = np.column_stack([np.full(s - 1, q * s + 1), grid[-1, 1:], grid[-1, :-1]])
-    faces = np.concatenate([np.column_stack([a, c, b]), np.column_stack([b, c, d]), first, last])
-    vertices = np.concatenate([rows.reshape(-1, 3), [start], [end]])
-    return vertices, faces.astype(np.intp)
+    faces = [np.column_stack([a, c, b]), np.column_stack([b, c, d])]
+    vertices = [rows.reshape(-1, 3)]
+    if start is not None:
+        apex = q * s + len(vertices) - 1
+        faces.append(np.column_stack([np.full(s - 1, apex), grid[0, :-1], grid[0, 1:]]))
+        vertices.append(np.asarray(start, dtype=float)[None])
+    if end is not None:
+        apex = q * s + len(vertices) - 1
+        faces.append(np.column_stack([np.full(s - 1, apex), grid[-1, 1:], grid[-1, :-1]]))
+        vertices.append(np.asarray(end, dtype=float)[None])
+    return np.concatenate(vertices), np.concatenate(faces).astype(np.intp)

@@ -19,6 +19,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .errors import InfeasibleError, OptionError
+from .geometry import ribbon_stations
 
 __all__ = ["Pattern", "make_pattern"]
 
@@ -60,8 +61,7 @@ class Pattern:
     @property
     def stations(self) -> Array:
         """x of the discrete ribbons' centre lines: midway between neighbouring cuts."""
-        x = np.unique(np.round(self.cuts[:, 0, 0], 9))
-        return 0.5 * (x[1:] + x[:-1])
+        return ribbon_stations(self.cuts)
 
 
 def make_pattern(

@@ -23,7 +23,7 @@ from .geometry import boundary_loops
 if TYPE_CHECKING:
     from .pipeline import Design
 
-__all__ = ["draw_preview"]
+__all__ = ["draw_forward_preview", "draw_preview"]
 
 TARGET, PREDICTED = "#1f77b4", "#d62728"
 
@@ -86,9 +86,7 @@ def draw_preview(design: Design, path: str | os.PathLike[str], deviation: np.nda
 
     side = figure.add_subplot(grid[1, 1])
     side.plot(curves.geodesic[:, 1], curves.geodesic[:, 2], color=TARGET, label=f"target G at x = {curves.station:.1f}")
-    row = int(np.argmin(np.abs(predicted.backbone[:, 0] - curves.station)))
-    samples = (len(predicted.vertices) - 2) // len(predicted.stations)
-    ribbon = predicted.vertices[row * samples : (row + 1) * samples]
+    ribbon = predicted.ribbons[int(np.argmin(np.abs(predicted.backbone[:, 0] - curves.station)))]
     side.plot(ribbon[:, 1], ribbon[:, 2], "--", color=PREDICTED, label=f"predicted ribbon, k = {predicted.k:.3f}")
     _view(side, "side view: representative ribbon", "y (mm)", "z (mm)")
 
@@ -109,12 +107,13 @@ def draw_preview(design: Design, path: str | os.PathLike[str], deviation: np.nda
     plt.close(figure)
 
 
-def _view(axes, title: str, xlabel: str, ylabel: str) -> None:  # noqa: ANN001 - matplotlib Axes
+def _view(axes, title: str, xlabel: str, ylabel: str, legend: bool = True) -> None:  # noqa: ANN001
     axes.set_title(title, fontsize=10)
     axes.set_aspect("equal")
     axes.set_xlabel(xlabel)
     axes.set_ylabel(ylabel)
-    axes.legend(fontsize=7, loc="best")
+    if legend:
+        axes.legend(fontsize=7, loc="best")
     axes.grid(alpha=0.3)
 
 
@@ -123,3 +122,56 @@ def _dimension(axes, start, end, label: str, vertical: bool = False) -> None:  #
     middle = ((start[0] + end[0]) / 2, (start[1] + end[1]) / 2)
     axes.text(*middle, label, rotation=90 if vertical else 0, ha="right" if vertical else "center",
               va="center" if vertical else "bottom", fontsize=8)
+
+
+def draw_forward_preview(result, path: str | os.PathLike[str]) -> None:  # noqa: ANN001 - ForwardDesign
+    """Draw a forward design: the precursor, the shape coloured by K, and its three views."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.tri import Triangulation
+
+    predicted, curvature = result.predicted, result.curvature
+    figure = plt.figure(figsize=(14, 8), dpi=110)
+    grid = figure.add_gridspec(2, 3)
+    figure.suptitle(
+        f"{result.source} at strain {result.strain:.3f}: K at C = {curvature.centre_gaussian:.2e} /mm^2 "
+        f"(K a^2 = {curvature.normalized_centre_gaussian:.3f})",
+        fontsize=13,
+    )
+    flat = figure.add_subplot(grid[0, 0])
+    ring = np.vstack([result.boundary, result.boundary[:1]])
+    flat.plot(*ring.T, color="k", lw=0.8)
+    low, high = result.boundary[:, 1].min(), result.boundary[:, 1].max()
+    for x in result.stations:
+        flat.plot([x, x], [low, high], color="0.8", lw=0.3)
+    _view(flat, "precursor and its ribbons", "x (mm)", "y (mm)", legend=False)
+
+    shaded = np.nan_to_num(curvature.gaussian)
+    top = max(float(np.percentile(np.abs(shaded), 98)), 1e-12)
+    mesh = Triangulation(predicted.vertices[:, 0], predicted.vertices[:, 1], predicted.faces)
+    k_map = figure.add_subplot(grid[1, 0])
+    shade = k_map.tripcolor(mesh, shaded, shading="gouraud", cmap="coolwarm", norm=TwoSlopeNorm(0.0, -top, top))
+    figure.colorbar(shade, ax=k_map, label="Gaussian curvature K (1/mm^2)", shrink=0.85)
+    _view(k_map, "top view, coloured by K", "x (mm)", "y (mm)", legend=False)
+
+    three_d = figure.add_subplot(grid[:, 1], projection="3d")
+    colours = plt.get_cmap("coolwarm")(0.5 + 0.5 * np.clip(shaded / top, -1, 1))
+    face_colours = colours[predicted.faces].mean(axis=1)
+    surface = three_d.plot_trisurf(*predicted.vertices.T, triangles=predicted.faces, linewidth=0, antialiased=False)
+    surface.set_facecolor(face_colours)
+    three_d.set_box_aspect(np.ptp(predicted.vertices, axis=0) + 1e-9)
+    three_d.set_title("predicted shape", fontsize=10)
+
+    front = figure.add_subplot(grid[0, 2])
+    front.plot(predicted.backbone[:, 0], predicted.backbone[:, 2], "o-", ms=2, color=PREDICTED, label="backbone")
+    _view(front, "front view", "x (mm)", "z (mm)")
+    side = figure.add_subplot(grid[1, 2])
+    row = predicted.ribbons[int(np.argmin(np.abs(predicted.stations)))]
+    side.plot(row[:, 1], row[:, 2], color=PREDICTED, label=f"middle ribbon, k = {predicted.k:.3f}")
+    _view(side, "side view", "y (mm)", "z (mm)")
+    figure.tight_layout()
+    atomic_write(path, lambda temporary: figure.savefig(temporary, format="png"))
+    plt.close(figure)

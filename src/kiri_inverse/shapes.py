@@ -24,10 +24,12 @@ from .geometry import rows_to_mesh
 
 __all__ = [
     "dome",
+    "biconcave",
     "egg",
     "ellipse",
     "half_width_outline",
     "predicted_surface",
+    "rectangle",
     "teardrop",
     "teardrop_half_width",
     "vase",
@@ -105,6 +107,35 @@ def ellipse(a: float, b: float, count: int = 720) -> Array:
     """An ellipse of semi-axes ``a`` (along x) and ``b``."""
     t = 2.0 * np.pi * np.arange(count) / count
     return np.column_stack([a * np.cos(t), b * np.sin(t)])
+
+
+def rectangle(width: float, height: float, count: int = 400) -> Array:
+    """A rectangle ``width`` (along x) by ``height``, its sides sampled with ``count`` points."""
+    a, b = width / 2, height / 2
+    side = max(count // 4, 2)
+    t = np.linspace(0.0, 1.0, side, endpoint=False)
+    corners = np.array([[-a, -b], [a, -b], [a, b], [-a, b]])
+    return np.concatenate([p + t[:, None] * (q - p) for p, q in zip(corners, np.roll(corners, -1, axis=0))])
+
+
+def biconcave(width: float, height: float, radius: float, count: int = 400) -> Array:
+    """A rectangle whose top and bottom sides are circular arcs of ``radius`` bowing inwards.
+
+    The straight sides, ``height`` long, are at ``x = +-width/2``; the arcs dip towards
+    the middle by ``radius - sqrt(radius^2 - (width/2)^2)``.
+    """
+    a, b = width / 2, height / 2
+    if radius <= a:
+        raise ValueError(f"the arcs' radius {radius} must exceed half the width {a}")
+    side = max(count // 4, 2)
+    x = np.linspace(-a, a, side, endpoint=False)
+    sag = np.sqrt(radius**2 - a**2) - np.sqrt(radius**2 - x**2)  # 0 at the ends, deepest mid-way
+    bottom = np.column_stack([x, -b - sag])
+    t = np.linspace(-b, b, side, endpoint=False)
+    right = np.column_stack([np.full(side, a), t])
+    top = np.column_stack([-x, b + sag])
+    left = np.column_stack([np.full(side, -a), -t])
+    return np.concatenate([bottom, right, top, left])
 
 
 def egg(a: float, b: float, skew: float = 0.3, count: int = 720) -> Array:
