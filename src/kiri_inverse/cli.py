@@ -277,11 +277,16 @@ def build_forward_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=f"{PROG} forward",
         description="Predict the shape a precursor takes when stretched by a strain (the affine "
-        "model), with its curvature. PRECURSOR is a DXF written by kiri-inverse or a primitive: "
-        "circle:D, ellipse:WxH, rectangle:WxH, biconcave:WxH:R (mm).",
+        "model), with its curvature. PRECURSOR is a DXF written by kiri-inverse, a primitive: "
+        "circle:D, ellipse:WxH, rectangle:WxH, biconcave:WxH:R (mm), or a combinatorial layout "
+        "(.json, see examples/).",
     )
     parser.add_argument("precursor", metavar="PRECURSOR")
-    parser.add_argument("--strain", type=_length, required=True, metavar="EPS", help="the uniaxial strain")
+    parser.add_argument("--strain", type=_length, metavar="EPS",
+                        help="the uniaxial strain (required, but for a layout that gives one)")
+    parser.add_argument("--pop", metavar="SIGNS", help="for a primitive or DXF: which way each ribbon pops, "
+                        "+ (up) or -, repeated along the ribbons (default: all +)")
+    parser.add_argument("--dxf", metavar="FILE.dxf", help="for a layout: also write its cut file")
     parser.add_argument("-o", "--output", metavar="SHAPE", help="the predicted shape: .stl, or .ply/.glb coloured "
                         "by Gaussian curvature (default: PRECURSOR's name with -shape.stl, here)")
     parser.add_argument("--report", metavar="FILE.json", help="also write the shape's figures as JSON")
@@ -301,18 +306,31 @@ def _run_forward(args: argparse.Namespace) -> int:
     from .files import MESH_FORMATS, check_output_path
     from .forward_design import forward_design
 
-    stem = Path(args.precursor).stem if args.precursor.lower().endswith(".dxf") else args.precursor.split(":")[0]
+    named = args.precursor.lower().endswith((".dxf", ".json"))
+    stem = Path(args.precursor).stem if named else args.precursor.split(":")[0]
     output = args.output or f"{stem}-shape.stl"
-    outputs = [(output, "--output"), (args.report, "--report"), (args.preview, "--preview")]
+    outputs = [(output, "--output"), (args.report, "--report"), (args.preview, "--preview"), (args.dxf, "--dxf")]
     for path, option in outputs:
         if path is not None:
             check_output_path(path, option, no_clobber=args.no_clobber)
     if Path(output).suffix.lower() not in MESH_FORMATS:
         raise OptionError(f"--output: {output} must end in {' or '.join(MESH_FORMATS)}")
+    is_layout = args.precursor.lower().endswith(".json")
+    if args.dxf is not None and not is_layout:
+        raise OptionError("--dxf: only for a layout (.json); a primitive's cut file comes from its design")
+    if args.pop is not None and (is_layout or set(args.pop) - {"+", "-"} or not args.pop):
+        raise OptionError(f"--pop: {args.pop!r} must be + and - signs, and a layout sets its own")
+    if args.strain is None and not is_layout:
+        raise OptionError("--strain: required")
     result = forward_design(
-        args.precursor, args.strain, ribbon_width=args.ribbon_width, boundary_width=args.boundary_width
+        args.precursor, args.strain, ribbon_width=args.ribbon_width, boundary_width=args.boundary_width,
+        pop=args.pop,
     )
     result.write_mesh(output)
+    if args.dxf is not None:
+        from .combinatorial import write_layout_dxf
+
+        write_layout_dxf(args.precursor, args.dxf)
     if args.report is not None:
         result.write_report(args.report)
     if args.preview is not None:

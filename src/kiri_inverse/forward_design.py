@@ -93,6 +93,8 @@ class ForwardDesign:
         The largest strain the precursor takes (its boundary straight).
     predicted : Predicted
     curvature : Curvature
+    units : tuple of dict
+        For a combinatorial sheet, each unit's shape, pop, r, k and K at its centre.
     """
 
     source: str
@@ -102,6 +104,7 @@ class ForwardDesign:
     strain_limit: float
     predicted: Predicted
     curvature: Curvature
+    units: tuple[dict[str, Any], ...] = ()
 
     def report(self) -> dict[str, Any]:
         """The forward design as JSON-ready data."""
@@ -116,6 +119,7 @@ class ForwardDesign:
             "precursor_size_mm": np.ptp(self.boundary, axis=0).tolist(),
             "curvature": self.curvature.as_dict(),
             "normalization": "K a^2, a = half the precursor's length along the stretch",
+            "units": list(self.units),
         }
 
     def summary(self) -> str:
@@ -161,22 +165,57 @@ def signed_colours(values: Array) -> npt.NDArray[np.uint8]:
     return np.column_stack([red, green, blue, np.full(len(t), 255)]).astype(np.uint8)
 
 
+def _layout_design(path: str | os.PathLike[str], strain: float | None) -> ForwardDesign:
+    """A combinatorial sheet (a layout JSON), stretched."""
+    from .combinatorial import (
+        check_strain,
+        layout_pattern,
+        read_layout,
+        stretch_layout,
+        unit_curvatures,
+        unit_patterns,
+    )
+
+    layout = read_layout(path)
+    strain = check_strain(layout, strain)
+    if not (np.isfinite(strain) and strain > 0):
+        raise OptionError(f"--strain: must be a positive number, not {strain}")
+    sheet = layout_pattern(layout)
+    predicted, units, _ = stretch_layout(layout, strain)
+    middle = int(np.argmin(np.linalg.norm(predicted.backbone[:, :2], axis=1)))
+    half_length = 0.5 * float(np.ptp(sheet.boundary[:, 0]))
+    return ForwardDesign(
+        source=Path(path).name,
+        boundary=sheet.boundary,
+        stations=sheet.stations,
+        strain=strain,
+        strain_limit=min(strain_limit(pattern.boundary) for _, pattern, _ in unit_patterns(layout)),
+        predicted=predicted,
+        curvature=analyse(predicted.vertices, predicted.faces, predicted.backbone[middle], half_length),
+        units=tuple(unit_curvatures(units, layout)),
+    )
+
+
 def forward_design(
     precursor: str | os.PathLike[str],
-    strain: float,
+    strain: float | None,
     *,
     ribbon_width: float | None = None,
     boundary_width: float | None = None,
-    pop: npt.ArrayLike | None = None,
+    pop: npt.ArrayLike | str | None = None,
 ) -> ForwardDesign:
-    """Stretch a precursor (a kiri-inverse DXF or a primitive) by ``strain``.
+    """Stretch a precursor (a kiri-inverse DXF, a primitive or a layout JSON) by ``strain``.
+
+    A layout (see :mod:`kiri_inverse.combinatorial`) may give its own strain
+    (``strain=None``).
 
     Parameters
     ----------
     ribbon_width, boundary_width : float, optional
         For a primitive, how it is cut (default 1.5 mm each); a DXF keeps its cuts.
-    pop : (q,) float, optional
-        +1 or -1 per ribbon: the side it pops to.
+    pop : (q,) float or str, optional
+        +1 or -1 per ribbon: the side it pops to; or a string of + and -, repeated
+        along the ribbons.
 
     Raises
     ------
@@ -185,9 +224,11 @@ def forward_design(
     InfeasibleError
         A strain past the precursor's limit (its boundary would be straight).
     """
-    if not (np.isfinite(strain) and strain > 0):
-        raise OptionError(f"--strain: must be a positive number, not {strain}")
     text = str(precursor)
+    if text.lower().endswith(".json"):
+        return _layout_design(precursor, strain)
+    if strain is None or not (np.isfinite(strain) and strain > 0):
+        raise OptionError(f"--strain: must be a positive number, not {strain}")
     if text.lower().endswith(".dxf"):
         from .dxf import read_dxf
 
@@ -197,6 +238,10 @@ def forward_design(
         outline = precursor_outline(text)
         pattern = make_pattern(outline, ribbon_width or RIBBON_WIDTH, boundary_width or BOUNDARY_WIDTH)
         boundary, stations = pattern.boundary, pattern.stations
+    if isinstance(pop, str):
+        from .combinatorial import _pop_signs
+
+        pop = _pop_signs(pop, len(stations))
     predicted = forward(boundary, stations, strain, pop=pop)
     middle = int(np.argmin(np.abs(predicted.stations)))
     half_length = 0.5 * float(np.ptp(boundary[:, 0]))
