@@ -79,7 +79,8 @@ def build_parser() -> argparse.ArgumentParser:
         description=(
             "Design a kirigami sheet that, stretched uniaxially, pops up into TARGET "
             "(Hong et al., Nat. Commun. 13, 530, 2022). Writes a laser-cut DXF and "
-            "prints a summary. Other commands: 'kiri-inverse forward --help'."
+            "prints a summary. Other commands: 'kiri-inverse forward --help', "
+            "'kiri-inverse sweep --help'."
         ),
     )
     parser.add_argument("target", metavar="TARGET", help="target surface: STL, OBJ, PLY or OFF")
@@ -341,8 +342,73 @@ def _run_forward(args: argparse.Namespace) -> int:
     return 0
 
 
+def _range(text: str) -> list[float]:
+    try:
+        low, high, count = (float(part) for part in text.split(":"))
+        values = [low + i * (high - low) / (int(count) - 1) for i in range(int(count))]
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"{text!r} is not MIN:MAX:COUNT, e.g. -0.8:0.8:17") from None
+    if not (all(abs(v) < 1 for v in values) and len(values) >= 2):
+        raise argparse.ArgumentTypeError(f"{text!r}: needs at least 2 values, each in (-1, 1)")
+    return values
+
+
+def _strains(text: str) -> list[float]:
+    values = [_length(part) for part in text.split(",") if part.strip()]
+    if not values:
+        raise argparse.ArgumentTypeError("give at least one strain, e.g. 0.1,0.3,0.5")
+    return values
+
+
+def build_sweep_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``kiri-inverse sweep``."""
+    parser = _Parser(
+        prog=f"{PROG} sweep",
+        description="Sweep K at the centre over the normalized boundary curvature k_bo and the strain "
+        "for WIDTH x HEIGHT precursors whose sides across the stretch are arcs of curvature k_b "
+        "(the paper's Fig. 2C-E); write a CSV table and a plot, in parallel over the cores.",
+    )
+    parser.add_argument("--width", type=_length, default=40.0, metavar="MM", help="along the stretch (default 40)")
+    parser.add_argument("--height", type=_length, default=60.0, metavar="MM", help="across (default 60)")
+    parser.add_argument("--kbo", type=_range, default=_range("-0.8:0.8:17"), metavar="MIN:MAX:N",
+                        help="normalized boundary curvatures k_b * width / 2, written --kbo=MIN:MAX:N "
+                        "when MIN is negative (default -0.8:0.8:17)")
+    parser.add_argument("--strains", type=_strains, default=[0.1, 0.3, 0.5], metavar="E1,E2,...",
+                        help="strains (default 0.1,0.3,0.5)")
+    parser.add_argument("-o", "--output", default="sweep.csv", metavar="FILE.csv", help="the table (default sweep.csv)")
+    parser.add_argument("--plot", metavar="FILE.png", help="also plot it")
+    parser.add_argument("--jobs", type=int, metavar="N", help="processes (default: one per core)")
+    parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    return parser
+
+
+def _run_sweep(args: argparse.Namespace) -> int:
+    from .errors import OptionError
+    from .files import check_output_path
+    from .sweep import sweep
+
+    for path, option in ((args.output, "--output"), (args.plot, "--plot")):
+        if path is not None:
+            check_output_path(path, option, no_clobber=args.no_clobber)
+    if args.jobs is not None and args.jobs < 1:
+        raise OptionError(f"--jobs: must be 1 or more, not {args.jobs}")
+    if any(abs(k) >= 1 for k in args.kbo):
+        raise OptionError("--kbo: each k_bo must be in (-1, 1)")
+    result = sweep(args.kbo, args.strains, args.width, args.height, jobs=args.jobs)
+    result.write_csv(args.output)
+    if args.plot is not None:
+        result.write_plot(args.plot)
+    if not args.quiet:
+        for (strain, family), slope in sorted(result.slopes.items()):
+            print(f"strain {strain:g}, {family:7s}: |dK/K_max| = {slope:.3f} |dk_b/k_bo|")  # noqa: T201
+        print(f"wrote       {args.output}" + (f", {args.plot}" if args.plot else ""))  # noqa: T201
+    return 0
+
+
 #: Subcommands: name -> (parser, handler). Without one, the command designs a sheet.
-_COMMANDS = {"forward": (build_forward_parser, _run_forward)}
+_COMMANDS = {"forward": (build_forward_parser, _run_forward), "sweep": (build_sweep_parser, _run_sweep)}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -118,24 +118,39 @@ def rectangle(width: float, height: float, count: int = 400) -> Array:
     return np.concatenate([p + t[:, None] * (q - p) for p, q in zip(corners, np.roll(corners, -1, axis=0))])
 
 
+def arc_sided(width: float, height: float, curvature: float, count: int = 400) -> Array:
+    """A rectangle whose top and bottom sides are circular arcs of signed ``curvature``.
+
+    The straight sides, ``height`` long, are at ``x = +-width/2``. A positive curvature
+    bows the arcs outwards (a convex, lens-like outline), a negative one inwards
+    (biconcave), zero leaves the rectangle. ``|curvature| * width / 2`` must be below 1.
+    """
+    a, b = width / 2, height / 2
+    if abs(curvature) * a >= 1.0:
+        raise ValueError(f"an arc of curvature {curvature} does not span a width of {width}")
+    side = max(count // 4, 2)
+    x = np.linspace(-a, a, side, endpoint=False)
+    if curvature == 0:
+        bulge = np.zeros_like(x)
+    else:
+        radius = 1.0 / abs(curvature)
+        bulge = np.sign(curvature) * (np.sqrt(radius**2 - x**2) - np.sqrt(radius**2 - a**2))
+    bottom = np.column_stack([x, -b - bulge])
+    t = np.linspace(-b, b, side, endpoint=False)
+    right = np.column_stack([np.full(side, a), t])
+    top = np.column_stack([-x, b + bulge])
+    left = np.column_stack([np.full(side, -a), -t])
+    return np.concatenate([bottom, right, top, left])
+
+
 def biconcave(width: float, height: float, radius: float, count: int = 400) -> Array:
     """A rectangle whose top and bottom sides are circular arcs of ``radius`` bowing inwards.
 
-    The straight sides, ``height`` long, are at ``x = +-width/2``; the arcs dip towards
-    the middle by ``radius - sqrt(radius^2 - (width/2)^2)``.
+    The arcs dip towards the middle by ``radius - sqrt(radius^2 - (width/2)^2)``.
     """
-    a, b = width / 2, height / 2
-    if radius <= a:
-        raise ValueError(f"the arcs' radius {radius} must exceed half the width {a}")
-    side = max(count // 4, 2)
-    x = np.linspace(-a, a, side, endpoint=False)
-    sag = np.sqrt(radius**2 - a**2) - np.sqrt(radius**2 - x**2)  # 0 at the ends, deepest mid-way
-    bottom = np.column_stack([x, -b - sag])
-    t = np.linspace(-b, b, side, endpoint=False)
-    right = np.column_stack([np.full(side, a), t])
-    top = np.column_stack([-x, b + sag])
-    left = np.column_stack([np.full(side, -a), -t])
-    return np.concatenate([bottom, right, top, left])
+    if radius <= width / 2:
+        raise ValueError(f"the arcs' radius {radius} must exceed half the width {width / 2}")
+    return arc_sided(width, height, -1.0 / radius, count)
 
 
 def egg(a: float, b: float, skew: float = 0.3, count: int = 720) -> Array:
