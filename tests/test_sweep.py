@@ -40,7 +40,8 @@ def test_parallel_sweep_equals_the_serial_one():
 def test_sweep_command_writes_its_table_and_plot(tmp_path, capsys):
     out, plot = tmp_path / "s.csv", tmp_path / "s.png"
     assert main(["sweep", "--kbo=-0.5:0.5:5", "--strains", "0.2,0.3", "-o", str(out), "--plot", str(plot)]) == 0
-    rows = list(csv.DictReader(out.open()))
+    with out.open() as handle:
+        rows = list(csv.DictReader(handle))
     assert len(rows) == 10 and {float(r["strain"]) for r in rows} == {0.2, 0.3}
     assert plot.stat().st_size > 10000
     assert "slope" not in capsys.readouterr().err
