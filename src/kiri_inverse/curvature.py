@@ -24,7 +24,7 @@ import numpy.typing as npt
 
 from .geometry import boundary_loops, edge_topology
 
-__all__ = ["CORNER", "Curvature", "analyse"]
+__all__ = ["CORNER", "Curvature", "analyse", "colour_scale"]
 
 Array = npt.NDArray[np.float64]
 
@@ -172,3 +172,12 @@ def analyse(
         normalized_centre_gaussian=k_centre * half_length**2,
         centre_mean=h_centre,
     )
+
+
+def colour_scale(values: Array) -> float:
+    """A symmetric colour range for a curvature map: three times the median magnitude,
+    so that the few large values at the sheet's tips do not wash out the rest."""
+    finite = np.abs(values[np.isfinite(values)])
+    if not finite.size:
+        return 1e-12
+    return max(3.0 * float(np.median(finite)), 1e-12)

@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import shapes
-from .curvature import Curvature, analyse
+from .curvature import Curvature, analyse, colour_scale
 from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
 from .errors import OptionError
 from .files import write_json, write_mesh
@@ -157,8 +157,7 @@ class ForwardDesign:
 
 def signed_colours(values: Array) -> npt.NDArray[np.uint8]:
     """RGBA per value: blue for negative, white for zero, red for positive (symmetric scale)."""
-    top = max(float(np.percentile(np.abs(values), 98)), 1e-12)
-    t = np.clip(values / top, -1.0, 1.0)
+    t = np.clip(values / colour_scale(values), -1.0, 1.0)
     red = np.where(t < 0, 255 * (1 + t), 255)
     blue = np.where(t > 0, 255 * (1 - t), 255)
     green = 255 * (1 - np.abs(t))

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .curvature import colour_scale
 from .files import atomic_write
 from .geometry import boundary_loops
 
@@ -150,7 +151,7 @@ def draw_forward_preview(result, path: str | os.PathLike[str]) -> None:  # noqa:
     _view(flat, "precursor and its ribbons", "x (mm)", "y (mm)", legend=False)
 
     shaded = np.nan_to_num(curvature.gaussian)
-    top = max(float(np.percentile(np.abs(shaded), 98)), 1e-12)
+    top = colour_scale(curvature.gaussian)
     mesh = Triangulation(predicted.vertices[:, 0], predicted.vertices[:, 1], predicted.faces)
     k_map = figure.add_subplot(grid[1, 0])
     shade = k_map.tripcolor(mesh, shaded, shading="gouraud", cmap="coolwarm", norm=TwoSlopeNorm(0.0, -top, top))
