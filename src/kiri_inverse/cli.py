@@ -273,6 +273,13 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_common(parser: argparse.ArgumentParser) -> None:
+    """The options every command has."""
+    parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+
+
 def build_forward_parser() -> argparse.ArgumentParser:
     """The argument parser of ``kiri-inverse forward``."""
     parser = _Parser(
@@ -296,9 +303,7 @@ def build_forward_parser() -> argparse.ArgumentParser:
                         help=f"for a primitive: pitch of the cuts (default {RIBBON_WIDTH} mm)")
     parser.add_argument("--boundary-width", type=_length, metavar="MM",
                         help=f"for a primitive: width of the boundary ribbon (default {BOUNDARY_WIDTH} mm)")
-    parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
-    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    _add_common(parser)
     return parser
 
 
@@ -378,9 +383,7 @@ def build_sweep_parser() -> argparse.ArgumentParser:
     parser.add_argument("-o", "--output", default="sweep.csv", metavar="FILE.csv", help="the table (default sweep.csv)")
     parser.add_argument("--plot", metavar="FILE.png", help="also plot it")
     parser.add_argument("--jobs", type=int, metavar="N", help="processes (default: one per core)")
-    parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
-    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    _add_common(parser)
     return parser
 
 
