@@ -63,13 +63,13 @@ class Check:
 
 def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
     """Distance from each of ``points (n, 3)`` to a triangle mesh."""
-    triangles = vertices[faces]
     candidates = min(_CANDIDATES, len(faces))
-    tree = cKDTree(triangles.mean(axis=1), balanced_tree=False, compact_nodes=False)
+    centroids = (vertices[faces[:, 0]] + vertices[faces[:, 1]] + vertices[faces[:, 2]]) / 3.0
+    tree = cKDTree(centroids, balanced_tree=False, compact_nodes=False)
     _, nearest = tree.query(points, k=candidates, workers=-1)
     nearest = np.asarray(nearest).reshape(len(points), candidates)
     repeated = np.repeat(points, candidates, axis=0)
-    closest = closest_on_triangles(triangles[nearest.ravel()], repeated)
+    closest = closest_on_triangles(vertices[faces[nearest.ravel()]], repeated)
     distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
     return np.asarray(distance.min(axis=1))
 

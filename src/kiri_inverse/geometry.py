@@ -22,6 +22,7 @@ __all__ = [
     "hash_rows",
     "merge_vertices",
     "crossings",
+    "doubled_areas",
     "perimeter",
     "plane_section",
     "perimeter_preserving_scale",
@@ -134,18 +135,29 @@ def point_polyline_distance(points: Array, polyline: Array) -> Array:
     return np.linalg.norm(p - nearest, axis=-1).min(axis=1)
 
 
+def doubled_areas(vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
+    """Twice the area of each triangle (the norm of its edges' cross product)."""
+    origin = vertices[faces[:, 0]]
+    u = vertices[faces[:, 1]] - origin
+    v = vertices[faces[:, 2]] - origin
+    return np.sqrt(
+        (u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]) ** 2
+        + (u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]) ** 2
+        + (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]) ** 2
+    )
+
+
 def sample_surface(
     vertices: Array, faces: npt.NDArray[np.intp], count: int, seed: int
 ) -> Array:
     """``count`` points spread uniformly by area over a triangle mesh, repeatably."""
     rng = np.random.default_rng(seed)
-    tri = vertices[faces]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    face = np.minimum(np.searchsorted(np.cumsum(area), rng.random(count) * area.sum()), len(faces) - 1)
+    cumulative = np.cumsum(doubled_areas(vertices, faces))
+    face = np.minimum(np.searchsorted(cumulative, rng.random(count) * cumulative[-1]), len(faces) - 1)
     u, v = rng.random((2, count))
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    t = tri[face]
+    t = vertices[faces[face]]
     return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
 
 

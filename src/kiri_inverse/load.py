@@ -17,7 +17,14 @@ import numpy.typing as npt
 
 from .defaults import MERGE_TOLERANCE, UNITS
 from .errors import MeshError, OptionError, TargetFileError
-from .geometry import boundary_loops, edge_topology, group_equal, hash_rows, merge_vertices
+from .geometry import (
+    boundary_loops,
+    doubled_areas,
+    edge_topology,
+    group_equal,
+    hash_rows,
+    merge_vertices,
+)
 
 __all__ = ["FORMATS", "Mesh", "load_mesh", "mesh_from_arrays"]
 
@@ -150,13 +157,7 @@ def _clean(
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)
-    origin = vertices[faces[:, 0]]
-    first_edge, second_edge = vertices[faces[:, 1]] - origin, vertices[faces[:, 2]] - origin
-    doubled_area = np.sqrt(
-        (first_edge[:, 1] * second_edge[:, 2] - first_edge[:, 2] * second_edge[:, 1]) ** 2
-        + (first_edge[:, 2] * second_edge[:, 0] - first_edge[:, 0] * second_edge[:, 2]) ** 2
-        + (first_edge[:, 0] * second_edge[:, 1] - first_edge[:, 1] * second_edge[:, 0]) ** 2
-    )
+    doubled_area = doubled_areas(vertices, faces)
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
     keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
     faces = faces[keep]
