@@ -295,6 +295,9 @@ def build_forward_parser() -> argparse.ArgumentParser:
     parser.add_argument("--pop", metavar="SIGNS", help="for a primitive or DXF: which way each ribbon pops, "
                         "+ (up) or -, repeated along the ribbons (default: all +)")
     parser.add_argument("--dxf", metavar="FILE.dxf", help="for a layout: also write its cut file")
+    parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
+                        help="forward model (default affine; mechanics: inextensible boundary, elastica ribbons)")
+    parser.add_argument("--material", choices=list(MATERIALS), default="pet", help="for the mechanics model")
     parser.add_argument("-o", "--output", metavar="SHAPE", help="the predicted shape: .stl, or .ply/.glb coloured "
                         "by Gaussian curvature (default: PRECURSOR's name with -shape.stl, here)")
     parser.add_argument("--report", metavar="FILE.json", help="also write the shape's figures as JSON")
@@ -328,9 +331,13 @@ def _run_forward(args: argparse.Namespace) -> int:
         raise OptionError(f"--pop: {args.pop!r} must be + and - signs, and a layout sets its own")
     if args.strain is None and not is_layout:
         raise OptionError("--strain: required")
+    if is_layout and args.model != "affine":
+        raise OptionError("--model: a layout is stretched with the affine model")
+    from .material import material
+
     result = forward_design(
         args.precursor, args.strain, ribbon_width=args.ribbon_width, boundary_width=args.boundary_width,
-        pop=args.pop,
+        pop=args.pop, model=args.model, sheet_material=material(args.material),
     )
     result.write_mesh(output)
     if args.dxf is not None:

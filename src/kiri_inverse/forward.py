@@ -26,7 +26,7 @@ from .elastica import modulus_from_chord_ratio, ribbon, rise
 from .errors import InfeasibleError
 from .geometry import chords, perimeter, perimeter_preserving_scale, rows_to_mesh, widths
 
-__all__ = ["Predicted", "forward", "strain_limit"]
+__all__ = ["Predicted", "close_ends", "forward", "strain_limit"]
 
 Array = npt.NDArray[np.float64]
 
@@ -150,7 +150,7 @@ def forward(
         ],
         axis=-1,
     )
-    vertices, faces = _close_ends(rows, loop, stretch, r, samples)
+    vertices, faces = close_ends(rows, u, loop, loop * [stretch, r], samples)
     backbone = np.column_stack([f + amplitude * cos_tilt, y_mid, pop * amplitude * np.sin(tilt)])
     return Predicted(
         vertices=vertices,
@@ -167,24 +167,26 @@ def forward(
     )
 
 
-def _close_ends(
-    rows: Array, loop: Array, stretch: float, r: float, samples: int
+def close_ends(
+    rows: Array, stations: Array, loop: Array, deformed: Array, samples: int
 ) -> tuple[Array, npt.NDArray[np.intp]]:
     """Mesh the ribbon rows, closed at each end of the sheet by its boundary there.
 
-    A straight end (a rectangle's side) is the boundary ribbon across it, which stays
-    straight and flat. Any other end is the part of the sheet beyond the outermost
-    ribbon: its boundary, mapped by the stretch like all of it, is joined to that
-    ribbon by a fan from the boundary's extreme point.
+    ``loop`` is the precursor boundary and ``deformed`` the same points after the
+    stretch (in z = 0); ``stations`` the ribbons' x in the precursor. A straight end (a
+    rectangle's side) is the boundary ribbon across it, straight between its deformed
+    ends. Any other end is the part of the sheet beyond the outermost ribbon: its
+    deformed boundary is joined to that ribbon by a fan from the boundary's extreme point.
     """
     span = float(np.ptp(loop[:, 0]))
-    scale = np.array([stretch, r])
     caps: list[Array | None] = []
     for x_end in (loop[:, 0].min(), loop[:, 0].max()):
-        on_end = loop[np.abs(loop[:, 0] - x_end) <= 1e-9 * span, 1]
-        if np.ptp(on_end) > 1e-6 * span:
-            y = r * np.linspace(on_end.min(), on_end.max(), samples)
-            caps.append(np.column_stack([np.full(samples, stretch * x_end), y, np.zeros(samples)]))
+        on_end = np.abs(loop[:, 0] - x_end) <= 1e-9 * span
+        if np.ptp(loop[on_end, 1]) > 1e-6 * span:
+            side = deformed[on_end]
+            low, high = side[np.argmin(loop[on_end, 1])], side[np.argmax(loop[on_end, 1])]
+            t = np.linspace(0.0, 1.0, samples)[:, None]
+            caps.append(np.column_stack([low + t * (high - low), np.zeros(samples)]))
         else:
             caps.append(None)
     stack = [cap[None] for cap in caps[:1] if cap is not None] + [rows]
@@ -198,29 +200,26 @@ def _close_ends(
         if cap is not None:
             continue
         # The boundary beyond the outermost ribbon, in the loop's counter-clockwise order.
-        edge_x = rows[0 if end == 0 else -1, 0, 0] / stretch
+        edge_x = stations[0] if end == 0 else stations[-1]
         beyond = loop[:, 0] < edge_x - 1e-9 * span if end == 0 else loop[:, 0] > edge_x + 1e-9 * span
         index = np.flatnonzero(beyond)
         if len(index):
             gap = np.flatnonzero(np.diff(index) > 1)
             index = np.roll(index, -(gap[0] + 1)) if len(gap) else index
-        run = loop[index] * scale
-        tip = int(np.argmin(run[:, 0]) if end == 0 else np.argmax(run[:, 0])) if len(run) else -1
-        row = np.arange(s) if end == 0 else np.arange(s)[::-1]
-        row = row + (0 if end == 0 else (q - 1) * s)
-        if tip < 0:  # nothing beyond: a fan to the outermost ribbon's end points' middle
-            apex = np.append(0.5 * (grid[0 if end == 0 else -1, 0, :2] + grid[0 if end == 0 else -1, -1, :2]), 0.0)
+        run = deformed[index]
+        row = np.arange(s) if end == 0 else np.arange(s)[::-1] + (q - 1) * s
+        if not len(run):  # nothing beyond: a fan from the middle of the outermost ribbon's ends
+            outer = grid[0 if end == 0 else -1]
+            apex = np.append(0.5 * (outer[0, :2] + outer[-1, :2]), 0.0)
             after, before = np.empty((0, 2)), np.empty((0, 2))
         else:
+            tip = int(np.argmin(loop[index, 0]) if end == 0 else np.argmax(loop[index, 0]))
             apex = np.append(run[tip], 0.0)
             after, before = run[tip + 1 :], run[:tip]
         points = np.concatenate([after, before])
-        new = np.column_stack([points, np.zeros(len(points))])
-        apex_index = count
-        after_index = count + 1 + np.arange(len(after))
-        before_index = count + 1 + len(after) + np.arange(len(before))
-        chain = np.concatenate([after_index, row, before_index])
-        vertices += [apex[None], new]
-        faces.append(np.column_stack([np.full(len(chain) - 1, apex_index), chain[:-1], chain[1:]]))
-        count += 1 + len(new)
+        chain = np.concatenate([count + 1 + np.arange(len(after)), row,
+                                count + 1 + len(after) + np.arange(len(before))])
+        vertices += [apex[None], np.column_stack([points, np.zeros(len(points))])]
+        faces.append(np.column_stack([np.full(len(chain) - 1, count), chain[:-1], chain[1:]]))
+        count += 1 + len(points)
     return np.concatenate(vertices), np.concatenate(faces).astype(np.intp)

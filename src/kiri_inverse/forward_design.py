@@ -33,6 +33,7 @@ from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
 from .errors import OptionError
 from .files import write_json, write_mesh
 from .forward import Predicted, forward, strain_limit
+from .material import Material
 from .pattern import make_pattern
 
 __all__ = ["ForwardDesign", "forward_design", "precursor_outline"]
@@ -105,16 +106,18 @@ class ForwardDesign:
     predicted: Predicted
     curvature: Curvature
     units: tuple[dict[str, Any], ...] = ()
+    model: str = "affine"
 
     def report(self) -> dict[str, Any]:
         """The forward design as JSON-ready data."""
         return {
             "source": self.source,
-            "model": "affine",
+            "model": self.model,
             "strain": self.strain,
             "strain_limit": self.strain_limit,
             "r": self.predicted.r,
             "k": self.predicted.k,
+            "ribbon_k": _ribbon_moduli(self.predicted).tolist(),
             "n_ribbons": len(self.predicted.stations),
             "precursor_size_mm": np.ptp(self.boundary, axis=0).tolist(),
             "curvature": self.curvature.as_dict(),
@@ -130,7 +133,8 @@ class ForwardDesign:
             f"precursor   {self.source}  ({np.ptp(self.boundary[:, 0]):.2f} x {np.ptp(self.boundary[:, 1]):.2f} mm, "
             f"{len(self.predicted.stations)} ribbons)",
             f"strain      {self.strain:.4f} (the precursor takes up to {self.strain_limit:.4f}); "
-            f"r = {self.predicted.r:.4f}, k = {self.predicted.k:.4f}",
+            f"{self.model} model: r = {self.predicted.r:.4f}, k = {self.predicted.k:.4f}"
+            + (" (means over the ribbons)" if self.model == "mechanics" else ""),
             f"curvature   K at C = {c.centre_gaussian:.3e} /mm^2 ({sign}), K a^2 = "
             f"{c.normalized_centre_gaussian:.4f}, H at C = {c.centre_mean:.4f} /mm",
             f"Gauss-Bonnet  int K dA {c.integral_gaussian:.4f} + int k_g ds {c.integral_geodesic:.4f} + corners "
@@ -153,6 +157,14 @@ class ForwardDesign:
         from .preview import draw_forward_preview
 
         draw_forward_preview(self, path)
+
+
+def _ribbon_moduli(predicted: Predicted) -> Array:
+    """Each ribbon's k, from its chord ratio (one value for all in the affine model)."""
+    from .elastica import modulus_from_chord_ratio
+
+    chord = np.linalg.norm(predicted.ribbons[:, -1, :2] - predicted.ribbons[:, 0, :2], axis=1)
+    return np.array([modulus_from_chord_ratio(min(max(c / L, 1e-9), 1 - 1e-12)) for c, L in zip(chord, predicted.lengths)])
 
 
 def signed_colours(values: Array) -> npt.NDArray[np.uint8]:
@@ -202,6 +214,8 @@ def forward_design(
     ribbon_width: float | None = None,
     boundary_width: float | None = None,
     pop: npt.ArrayLike | str | None = None,
+    model: str = "affine",
+    sheet_material: Material | None = None,
 ) -> ForwardDesign:
     """Stretch a precursor (a kiri-inverse DXF, a primitive or a layout JSON) by ``strain``.
 
@@ -214,7 +228,11 @@ def forward_design(
         For a primitive, how it is cut (default 1.5 mm each); a DXF keeps its cuts.
     pop : (q,) float or str, optional
         +1 or -1 per ribbon: the side it pops to; or a string of + and -, repeated
-        along the ribbons.
+        along the ribbons (affine model only).
+    model : {"affine", "mechanics"}
+        The forward model: :mod:`kiri_inverse.forward` or :mod:`kiri_inverse.mechanics`.
+    sheet_material : Material, optional
+        For the mechanics model (default PET 127 um).
 
     Raises
     ------
@@ -228,11 +246,15 @@ def forward_design(
         return _layout_design(precursor, strain)
     if strain is None or not (np.isfinite(strain) and strain > 0):
         raise OptionError(f"--strain: must be a positive number, not {strain}")
+    if model not in ("affine", "mechanics"):
+        raise OptionError(f"--model: must be affine or mechanics, not {model!r}")
     if text.lower().endswith(".dxf"):
         from .dxf import read_dxf
 
         read = read_dxf(precursor)
         boundary, stations = read.boundary, read.stations
+        ribbon_width = ribbon_width or read.ribbon_width
+        boundary_width = boundary_width or read.boundary_width
     else:
         outline = precursor_outline(text)
         pattern = make_pattern(outline, ribbon_width or RIBBON_WIDTH, boundary_width or BOUNDARY_WIDTH)
@@ -241,7 +263,17 @@ def forward_design(
         from .combinatorial import _pop_signs
 
         pop = _pop_signs(pop, len(stations))
-    predicted = forward(boundary, stations, strain, pop=pop)
+    if model == "mechanics":
+        from .material import material
+        from .mechanics import solve
+
+        if pop is not None and np.any(np.asarray(pop) < 0):
+            raise OptionError("--pop: the mechanics model pops every ribbon up")
+        solution = solve(boundary, stations, strain, sheet_material or material(),
+                         ribbon_width or RIBBON_WIDTH, boundary_width or BOUNDARY_WIDTH)
+        predicted = solution.predicted
+    else:
+        predicted = forward(boundary, stations, strain, pop=pop)
     middle = int(np.argmin(np.abs(predicted.stations)))
     half_length = 0.5 * float(np.ptp(boundary[:, 0]))
     curvature = analyse(predicted.vertices, predicted.faces, predicted.backbone[middle], half_length)
@@ -253,4 +285,5 @@ def forward_design(
         strain_limit=strain_limit(boundary),
         predicted=predicted,
         curvature=curvature,
+        model=model,
     )

@@ -1,0 +1,332 @@
+"""A mechanics forward model: an inextensible boundary ribbon and elastica ribbons.
+
+The sheet is mirror-symmetric about the xz plane, so only the upper half of its
+boundary is solved for: a chain of ``N`` segments of equal flat length ``l`` (each
+keeps its length: the boundary ribbon does not stretch) from the sheet's left end on
+the axis to its right end on the axis, described by the segment directions ``phi``.
+
+Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stiffness
+(width ``b``) and ``EI_r = E w t^3 / 12`` a discrete ribbon's (width ``w``):
+
+- the boundary bends: ``2 sum EI_b (dphi - dphi0)^2 / l`` over the joints of both halves
+  (``dphi0`` the flat precursor's turning), the ends included by symmetry;
+- each discrete ribbon, attached to the boundary at the material point where it was
+  cut, with flat length ``L`` and chord ``c = 2 y`` (its two ends mirror each other), is
+  the pinned elastica of chord ratio ``c / L``: ``U = 8 EI_r K (E - (1 - k^2) K) / L``, whose
+  derivative is the end force, ``dU/dc = -4 EI_r K^2 / L^2``; a ribbon cannot be longer
+  than its chord allows (``c <= L``, a taut ribbon is flat).
+
+The two ends are pulled apart to ``(1 + eps)`` times the precursor's length; the
+energy is minimized (SLSQP, analytic gradients) under that, the ends staying on the
+axis and ``c <= L``. The reaction force is the derivative of the minimum energy with
+respect to the ends' separation. The ribbons then take their own ``k``, rise and tilt
+(the tilt from the geodesic condition of :mod:`kiri_inverse.forward`, on the solved
+stations) and the surface is built as there.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.optimize import minimize
+from scipy.special import ellipe, ellipk
+
+from .elastica import chord_ratio, max_modulus, ribbon
+from .errors import InfeasibleError
+from .forward import Predicted, close_ends
+from .geometry import chords
+from .material import Material
+
+__all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "solve"]
+
+Array = npt.NDArray[np.float64]
+
+_TABLE_K = np.linspace(0.0, max_modulus(), 20001)
+_TABLE_R = chord_ratio(_TABLE_K)  # falls from 1 to 0
+
+
+def _modulus(ratio: Array) -> Array:
+    """k of the elastica of chord ratio ``ratio`` (0 where ``ratio >= 1``), by a fine table."""
+    return np.interp(np.clip(ratio, 0.0, 1.0), _TABLE_R[::-1], _TABLE_K[::-1])
+
+
+def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
+    """Energy of each ribbon and its derivative with respect to its chord.
+
+    Past ``c = L`` (not allowed at the solution) it is continued by its tangent, so the
+    optimizer sees a smooth function.
+    """
+    ratio = chord / length
+    k = _modulus(ratio)
+    m = k * k
+    K, E = ellipk(m), ellipe(m)
+    energy = 8.0 * stiffness * K * (E - (1.0 - m) * K) / length
+    force = 4.0 * stiffness * K**2 / length**2
+    taut = ratio >= 1.0
+    euler = np.pi**2 * stiffness / length**2
+    energy = np.where(taut, -euler * (chord - length), energy)
+    force = np.where(taut, euler, force)
+    return energy, -force
+
+
+@dataclass(frozen=True)
+class _Chain:
+    """The upper half of the boundary as a chain, and where the ribbons hold it."""
+
+    flat: Array  # (N + 1, 2) nodes of the flat precursor, from the left end to the right
+    step: float
+    phi0: Array  # (N,) flat directions
+    node: npt.NDArray[np.intp]  # (q,) segment each ribbon is attached in
+    weight: Array  # (q,) position along that segment
+    lengths: Array  # (q,) flat length of each ribbon
+    stations: Array  # (q,) their x in the precursor
+
+    def nodes(self, phi: Array) -> Array:
+        steps = self.step * np.column_stack([np.cos(phi), np.sin(phi)])
+        return np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+
+    def attachment_y(self, phi: Array) -> Array:
+        y = self.nodes(phi)[:, 1]
+        return (1.0 - self.weight) * y[self.node] + self.weight * y[self.node + 1]
+
+    def attachment_jacobian(self, phi: Array) -> Array:
+        """d y_attachment / d phi, ``(q, N)``."""
+        segments = np.arange(len(phi))
+        below = (segments[None, :] < self.node[:, None]).astype(float)
+        below += self.weight[:, None] * (segments[None, :] == self.node[:, None])
+        return below * self.step * np.cos(phi)[None, :]
+
+
+def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
+    """Resample the upper half of a mirror-symmetric boundary into a chain."""
+    centre_y = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
+    loop = boundary - [0.0, centre_y]
+    left, right = int(np.argmin(loop[:, 0])), int(np.argmax(loop[:, 0]))
+    # Counter-clockwise from the right end runs over the top to the left end.
+    order = np.roll(np.arange(len(loop)), -right)
+    stop = int(np.flatnonzero(order == left)[0])
+    upper = loop[order[: stop + 1]][::-1]  # from the left end to the right, over the top
+    upper[0, 1] = upper[-1, 1] = 0.0
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
+    s = np.linspace(0.0, arc[-1], segments + 1)
+    flat = np.column_stack([np.interp(s, arc, upper[:, 0]), np.interp(s, arc, upper[:, 1])])
+    phi0 = np.arctan2(*np.diff(flat, axis=0)[:, ::-1].T)
+    low, high = chords(loop, stations)
+    # Each ribbon holds the chain where the upper boundary crosses its station.
+    node = np.empty(len(stations), dtype=np.intp)
+    weight = np.empty(len(stations))
+    for i, x in enumerate(stations):
+        dx = np.diff(flat[:, 0])
+        hits = np.flatnonzero(((flat[:-1, 0] - x) * (flat[1:, 0] - x) <= 0) & (dx != 0))
+        j = hits[np.argmax(flat[hits, 1])]
+        node[i], weight[i] = j, (x - flat[j, 0]) / dx[j]
+    return _Chain(flat=flat - flat[0], step=float(s[1]), phi0=phi0, node=node, weight=weight,
+                  lengths=high - low, stations=np.asarray(stations, dtype=float))
+
+
+def energy_terms(
+    phi: Array, chain: _Chain, boundary_stiffness: float, ribbon_stiffness: float
+) -> tuple[float, Array]:
+    """Total energy of a chain state and its gradient (analytic)."""
+    turn = np.diff(phi) - np.diff(chain.phi0)
+    end = np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
+    # Both halves bend alike; at each end the two halves meet, turning by twice the angle.
+    bending = 2.0 * boundary_stiffness / chain.step * (turn @ turn) + boundary_stiffness / chain.step * 4.0 * (end @ end)
+    grad = np.zeros_like(phi)
+    g = 4.0 * boundary_stiffness / chain.step * turn
+    grad[1:] += g
+    grad[:-1] -= g
+    grad[0] += 8.0 * boundary_stiffness / chain.step * end[0]
+    grad[-1] += 8.0 * boundary_stiffness / chain.step * end[1]
+    chord = 2.0 * chain.attachment_y(phi)
+    energy, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness)
+    grad += 2.0 * d_chord @ chain.attachment_jacobian(phi)
+    return float(bending + energy.sum()), grad
+
+
+@dataclass(frozen=True)
+class Mechanics:
+    """The mechanics model's solution at one strain.
+
+    Attributes
+    ----------
+    predicted : Predicted
+        The surface, as the affine model gives it (``k``, ``r``: the ribbons' means).
+    boundary : (n, 2) float
+        The deformed boundary, both halves, in z = 0 (mm, centred).
+    moduli : (q,) float
+        Each ribbon's k (0 where it is taut and flat).
+    energy : float
+        The minimum energy (N mm).
+    constraint_error : float
+        The largest violation of the constraints at the solution (mm).
+    phi : (N,) float
+        The boundary chain's directions.
+    """
+
+    predicted: Predicted
+    boundary: Array
+    moduli: Array
+    energy: float
+    constraint_error: float
+    phi: Array
+
+
+def solve(
+    boundary: Array,
+    stations: Array,
+    eps: float,
+    sheet: Material,
+    ribbon_width: float,
+    boundary_width: float,
+    segments: int = 160,
+    start: Array | None = None,
+    samples: int = 33,
+) -> Mechanics:
+    """Solve the mechanics model of a precursor ``boundary`` with ribbons at ``stations``.
+
+    ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start``, the
+    chain's directions to start from, defaults to the affine model's boundary.
+
+    Raises
+    ------
+    InfeasibleError
+        When ``eps`` is not positive, the chain cannot reach the ends' separation, or the
+        minimization fails.
+    """
+    boundary = np.asarray(boundary, dtype=float)
+    centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
+    loop = boundary - centre
+    stations = np.sort(np.asarray(stations, dtype=float)) - centre[0]
+    stations = stations[(stations > loop[:, 0].min()) & (stations < loop[:, 0].max())]
+    chain = _chain(loop, stations, segments)
+    span = float(np.ptp(loop[:, 0]))
+    target = (1.0 + eps) * span
+    if not eps > 0 or target >= chain.step * segments * (1 - 1e-9):
+        raise InfeasibleError(
+            f"strain {eps:.4g} is outside what this precursor takes: (0, {chain.step * segments / span - 1:.4g})"
+            " (at the limit its boundary is straight)"
+        )
+    young = sheet.young_modulus * 1e3  # GPa -> N/mm^2
+    t = sheet.thickness
+    boundary_stiffness = young * t * boundary_width**3 / 12.0
+    ribbon_stiffness = young * ribbon_width * t**3 / 12.0
+    # The affine model's boundary, rescaled to keep the flat segment lengths: the default
+    # start, and the fallback when a given start does not converge.
+    r = max(1e-3, _affine_r(chain, target))
+    affine = chain.flat * [target / span, r]
+    affine_start = np.arctan2(*np.diff(affine, axis=0)[:, ::-1].T)
+
+    def stretch(phi: Array) -> Array:
+        end = chain.nodes(phi)[-1]
+        return np.array([end[0] - target, end[1]])
+
+    def stretch_jacobian(phi: Array) -> Array:
+        return chain.step * np.vstack([-np.sin(phi), np.cos(phi)])
+
+    def slack(phi: Array) -> Array:
+        return chain.lengths - 2.0 * chain.attachment_y(phi)
+
+    def slack_jacobian(phi: Array) -> Array:
+        return -2.0 * chain.attachment_jacobian(phi)
+
+    def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
+        scale = max(abs(energy_terms(guess, chain, boundary_stiffness, ribbon_stiffness)[0]), 1e-9)
+        return minimize(
+            lambda phi: tuple(np.divide(v, scale) for v in energy_terms(phi, chain, boundary_stiffness, ribbon_stiffness)),
+            guess,
+            jac=True,
+            method="SLSQP",
+            constraints=[
+                {"type": "eq", "fun": stretch, "jac": stretch_jacobian},
+                {"type": "ineq", "fun": slack, "jac": slack_jacobian},
+            ],
+            options={"maxiter": 1000, "ftol": 1e-14},
+        )
+
+    def violation(phi: Array) -> float:
+        return float(max(np.abs(stretch(phi)).max(), max(0.0, -slack(phi).min())))
+
+    result = run(affine_start if start is None else start)
+    if start is not None and not result.success and violation(result.x) > 1e-6:
+        result = run(affine_start)
+    phi = result.x
+    error = violation(phi)
+    if not result.success and error > 1e-6:
+        raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
+    energy, _ = energy_terms(phi, chain, boundary_stiffness, ribbon_stiffness)
+    return _surface(chain, phi, eps, energy, error, loop, samples)
+
+
+def _affine_r(chain: _Chain, target: float) -> float:
+    """The across scale that keeps the chain's length when its span becomes ``target``."""
+    from .geometry import perimeter_preserving_scale
+
+    half = np.vstack([chain.flat, chain.flat[::-1][1:-1] * [1, -1]])
+    return perimeter_preserving_scale(half, target / float(np.ptp(chain.flat[:, 0])), fixed_axis=0)
+
+
+def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float, loop: Array,
+             samples: int) -> Mechanics:
+    nodes = chain.nodes(phi)
+    nodes[:, 0] -= 0.5 * nodes[-1, 0]  # centred on the ends' middle
+    x_attach = (1 - chain.weight) * nodes[chain.node, 0] + chain.weight * nodes[chain.node + 1, 0]
+    chord = 2.0 * chain.attachment_y(phi)
+    ratio = np.minimum(chord / chain.lengths, 1.0)
+    k = _modulus(ratio)
+    K = ellipk(k * k)
+    amplitude = np.where(k > 0, k * chain.lengths / np.where(K > 0, K, 1.0), 0.0)
+    u = chain.stations
+    slope_a = np.gradient(amplitude, u) if len(u) > 1 else np.zeros_like(u)
+    slope_f = np.gradient(x_attach, u) if len(u) > 1 else np.ones_like(u)
+    cos_tilt = np.clip(-slope_a / np.where(slope_f > 1e-9, slope_f, 1e-9), -1.0, 1.0)
+    tilt = np.arccos(cos_tilt)
+    rows = np.empty((len(u), samples, 3))
+    for i in range(len(u)):
+        _, y, w = ribbon(chain.lengths[i], max(k[i], 1e-6), samples)
+        y = y * (chord[i] / max(y[-1] - y[0], 1e-12))  # exactly its chord
+        rows[i] = np.column_stack([x_attach[i] + w * cos_tilt[i], y, w * np.sin(tilt[i])])
+    deformed = np.vstack([nodes, nodes[::-1][1:-1] * [1, -1]])
+    precursor = np.vstack([chain.flat, chain.flat[::-1][1:-1] * [1, -1]])
+    precursor = precursor + [loop[:, 0].min(), 0.0]
+    vertices, faces = close_ends(rows, u, precursor, deformed, samples)
+    backbone = np.column_stack([x_attach + amplitude * cos_tilt, np.zeros_like(u), amplitude * np.sin(tilt)])
+    predicted = Predicted(
+        vertices=vertices, faces=faces, stations=u, lengths=chain.lengths, rises=amplitude, tilts=tilt,
+        backbone=backbone, ribbons=rows, k=float(np.mean(k)), r=float(np.mean(ratio)), eps=float(eps),
+    )
+    return Mechanics(predicted=predicted, boundary=deformed, moduli=k, energy=energy, constraint_error=error, phi=phi)
+
+
+@dataclass(frozen=True)
+class ForceCurve:
+    """Reaction force against strain: the derivative of the minimum energy with respect to
+    the ends' separation (N), by central differences over the strains."""
+
+    strain: Array
+    energy: Array
+    force: Array
+
+
+def force_curve(
+    boundary: Array,
+    stations: Array,
+    strains: npt.ArrayLike,
+    sheet: Material,
+    ribbon_width: float,
+    boundary_width: float,
+    segments: int = 120,
+) -> ForceCurve:
+    """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
+    strains = np.asarray(strains, dtype=float)
+    span = float(np.ptp(np.asarray(boundary)[:, 0]))
+    energies, start = [], None
+    for eps in strains:
+        solution = solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start)
+        energies.append(solution.energy)
+        start = solution.phi
+    energy = np.array(energies)
+    force = np.gradient(energy, strains * span) if len(strains) > 1 else np.zeros(1)
+    return ForceCurve(strain=strains, energy=energy, force=force)

@@ -1,0 +1,88 @@
+"""The mechanics forward model: its minimization, and the paper's qualitative results."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import approx_fprime
+
+from kiri_inverse.forward import forward
+from kiri_inverse.forward_design import forward_design, precursor_outline
+from kiri_inverse.material import material
+from kiri_inverse.mechanics import _chain, _ribbon_energy, energy_terms, force_curve, solve
+from kiri_inverse.pattern import make_pattern
+
+PET = material()
+STIFF = (3500 * 0.127 * 1.5**3 / 12, 3500 * 1.5 * 0.127**3 / 12)  # EI_b, EI_r (N mm^2)
+
+
+@pytest.fixture(scope="module")
+def circle():
+    return make_pattern(precursor_outline("circle:60"), 1.5, 1.5)
+
+
+def centred_chain(pattern, segments=80):
+    centre = 0.5 * (pattern.boundary.min(axis=0) + pattern.boundary.max(axis=0))
+    return _chain(pattern.boundary - centre, pattern.stations - centre[0], segments)
+
+
+def test_gradient_matches_finite_differences(circle):
+    chain = centred_chain(circle)
+    rng = np.random.default_rng(1)
+    phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
+    analytic = energy_terms(phi, chain, *STIFF)[1]
+    numeric = approx_fprime(phi, lambda p: energy_terms(p, chain, *STIFF)[0], 1e-7)
+    assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+
+
+def test_ribbon_energy_derivative_is_the_end_force():
+    length = np.full(5, 40.0)
+    chord = np.linspace(10.0, 39.0, 5)
+    energy, derivative = _ribbon_energy(chord, length, 1.0)
+    h = 1e-5
+    numeric = (_ribbon_energy(chord + h, length, 1.0)[0] - _ribbon_energy(chord - h, length, 1.0)[0]) / (2 * h)
+    np.testing.assert_allclose(derivative, numeric, rtol=1e-4)
+    assert np.all(energy > 0) and np.all(np.diff(energy) < 0)  # more buckled, more energy
+    # At the onset of buckling the end force is Euler's, pi^2 EI / L^2.
+    assert -_ribbon_energy(np.array([40.0 - 1e-9]), np.array([40.0]), 1.0)[1][0] == pytest.approx(np.pi**2 / 1600, rel=1e-3)
+
+
+def test_solution_satisfies_the_constraints_and_does_not_depend_on_the_start(circle):
+    first = solve(circle.boundary, circle.stations, 0.3, PET, 1.5, 1.5, segments=80)
+    assert first.constraint_error < 1e-8
+    # Ends 1.3 times apart; every segment kept its flat length (the chain's step) by construction.
+    assert np.ptp(first.boundary[:, 0]) == pytest.approx(1.3 * 60, abs=1e-8)
+    chain = centred_chain(circle)
+    other = solve(circle.boundary, circle.stations, 0.3, PET, 1.5, 1.5, segments=80,
+                  start=0.5 * chain.phi0 + 0.3 * np.sin(np.linspace(0, np.pi, 80)))
+    assert other.energy == pytest.approx(first.energy, rel=1e-6)
+    np.testing.assert_allclose(other.boundary, first.boundary, atol=1e-3)
+    # The chords never exceed the ribbons' flat lengths.
+    chord = np.linalg.norm(first.predicted.ribbons[:, -1, :2] - first.predicted.ribbons[:, 0, :2], axis=1)
+    assert np.all(chord <= first.predicted.lengths + 1e-8)
+
+
+def test_circle_turns_into_an_oval_along_x_unlike_the_affine_ellipse(circle):
+    solution = solve(circle.boundary, circle.stations, 0.3, PET, 1.5, 1.5, segments=80)
+    width, height = np.ptp(solution.boundary, axis=0)
+    assert width == pytest.approx(78.0) and height < 60.0 and width / height > 1.5
+    affine = forward(circle.boundary, circle.stations, 0.3)
+    # Ring bending gives ribbons their own k: the middle ones buckle most.
+    assert np.ptp(solution.moduli) > 0.1
+    assert solution.moduli[len(solution.moduli) // 2] == pytest.approx(solution.moduli.max(), abs=0.02)
+    assert abs(height - 60 * affine.r) > 0.5  # not the affine ellipse
+
+
+def test_force_grows_with_strain_for_the_circle(circle):
+    curve = force_curve(circle.boundary, circle.stations, np.linspace(0.05, 0.3, 6), PET, 1.5, 1.5, segments=80)
+    assert np.all(curve.force > 0) and np.all(np.diff(curve.force) > 0)
+    assert np.all(np.diff(curve.energy) > 0)
+
+
+def test_forward_command_runs_the_mechanics_model():
+    result = forward_design("circle:60", 0.3, model="mechanics")
+    assert result.model == "mechanics" and result.report()["model"] == "mechanics"
+    assert result.curvature.centre_gaussian > 0
+    assert result.curvature.gauss_bonnet == pytest.approx(2 * np.pi, rel=0.01)
+    k = result.report()["ribbon_k"]
+    assert max(k) - min(k) > 0.1
