@@ -86,3 +86,39 @@ def test_forward_command_runs_the_mechanics_model():
     assert result.curvature.gauss_bonnet == pytest.approx(2 * np.pi, rel=0.01)
     k = result.report()["ribbon_k"]
     assert max(k) - min(k) > 0.1
+
+
+def test_isometric_design_keeps_the_boundary_and_ribbon_lengths():
+    import kiri_inverse as ki
+    from kiri_inverse.extract import geodesics
+    from kiri_inverse.geometry import perimeter, polyline_length
+    from kiri_inverse.isometric import map_isometric
+
+    from .conftest import ROOT
+
+    design = ki.design(ROOT / "targets" / "droplet.stl", method="isometric", check=False)
+    target = design.target
+    precursor = map_isometric(target, stations=60)
+    # The boundary ribbon keeps its length (locally, so in total too).
+    assert perimeter(precursor.boundary) == pytest.approx(perimeter(target.boundary), rel=2e-3)
+    # Each ribbon's flat length is its station's geodesic.
+    x0, x1 = target.boundary[:, 0].min(), target.boundary[:, 0].max()
+    xs = np.linspace(x0, x1, 62)[1:-1]
+    lengths = [polyline_length(p) for p in geodesics(target, xs)]
+    u = np.sort(np.unique(precursor.boundary[:, 0]))[1:-1]
+    from kiri_inverse.geometry import chords
+
+    low, high = chords(precursor.boundary, u)
+    np.testing.assert_allclose(np.sort(high - low)[-5:], np.sort(lengths)[-5:], rtol=1e-6)
+    assert precursor.eps_re == pytest.approx(np.ptp(target.boundary[:, 0]) / np.ptp(precursor.boundary[:, 0]) - 1)
+    assert design.report()["method"] == "isometric"
+
+
+def test_the_check_can_run_the_mechanics_model():
+    import kiri_inverse as ki
+
+    from .conftest import ROOT
+
+    result = ki.design(ROOT / "targets" / "spheroid.stl", model="mechanics")
+    assert result.report()["check"]["model"] == "mechanics"
+    assert result.check.to_predicted_rms < 0.05 * result.check.length

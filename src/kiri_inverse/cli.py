@@ -159,6 +159,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
+    parser.add_argument("--method", choices=["eq4", "isometric"], default="eq4",
+                        help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
+                        "station's geodesic, the boundary's length kept locally")
+    parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
+                        help="forward model of the check (default affine)")
     cut = parser.add_argument_group("the cut file")
     cut.add_argument("--svg", metavar="FILE.svg", help="also write the drawing as SVG (mm)")
     cut.add_argument(
@@ -255,6 +260,8 @@ def _run(args: argparse.Namespace) -> int:
             rules=Rules(min_feature=args.min_feature, min_cut=args.min_cut, bed=args.sheet),
             sheet_material=material(args.material, args.thickness, args.allowable_strain),
             strict_strain=args.strict,
+            method=args.method,
+            model=args.model,
             progress=progress,
         )
     result.write_dxf(output, args.dxf_version)

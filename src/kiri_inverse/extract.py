@@ -28,7 +28,7 @@ from .errors import MeshError, OptionError
 from .geometry import crossings, plane_section, polyline_length, widths
 from .orient import Target
 
-__all__ = ["Curves", "backbone", "extract", "geodesic", "widest_station"]
+__all__ = ["Curves", "backbone", "extract", "geodesic", "geodesics", "insert_boundary_points", "widest_station"]
 
 Array = npt.NDArray[np.float64]
 
@@ -135,30 +135,65 @@ def backbone(target: Target) -> Array:
     return line[::-1].copy() if line[0, 0] > line[-1, 0] else line
 
 
-def _insert_boundary_vertex(
-    vertices: Array, faces: npt.NDArray[np.intp], edge: tuple[int, int], t: float
-) -> tuple[Array, npt.NDArray[np.intp], int]:
-    """Split the boundary edge ``edge`` at parameter ``t`` and its one face in two."""
-    a, b = edge
-    if t < 1e-9:
-        return vertices, faces, a
-    if t > 1.0 - 1e-9:
-        return vertices, faces, b
-    point = vertices[a] + t * (vertices[b] - vertices[a])
-    new = len(vertices)
-    has_a, has_b = (faces == a).any(axis=1), (faces == b).any(axis=1)
-    face = int(np.flatnonzero(has_a & has_b)[0])
-    corners = faces[face].tolist()
-    i = corners.index(a)
-    # Keep the face's orientation whichever way it runs along the edge.
-    if corners[(i + 1) % 3] == b:
-        c = corners[(i + 2) % 3]
-        split = [[a, new, c], [new, b, c]]
-    else:
-        c = corners[(i + 1) % 3]
-        split = [[a, c, new], [new, c, b]]
-    faces = np.concatenate([np.delete(faces, face, axis=0), np.array(split, dtype=faces.dtype)])
-    return np.vstack([vertices, point]), faces, new
+def insert_boundary_points(
+    target: Target, stations: Array
+) -> tuple[Array, npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Put the boundary points of each station ``x`` into the mesh as vertices.
+
+    For each station, the lowest and highest crossing of Gamma with ``X = x``; each
+    crossed boundary edge and its one face are split there (several points on one edge
+    split it in order, each face keeping its orientation). Returns the new vertices and
+    faces and, per station, the two vertices ``(q, 2)``, low y first.
+
+    Raises
+    ------
+    OptionError
+        When a station is not inside the target's extent along x.
+    """
+    boundary, loop = target.boundary, target.loop
+    x = boundary[:, 0]
+    requests: dict[tuple[int, int], list[tuple[float, int, int]]] = {}
+    ends = np.empty((len(stations), 2), dtype=np.intp)
+    for s, station in enumerate(stations):
+        _, segment, t = crossings(boundary, station)
+        if segment.size < 2:
+            raise OptionError(
+                f"--station: {station:g} mm is outside the target, whose x runs from "
+                f"{x.min():.3f} to {x.max():.3f} mm"
+            )
+        for side, (index, position) in enumerate(((segment[0], t[0]), (segment[-1], t[-1]))):
+            edge = (int(loop[index]), int(loop[(index + 1) % len(loop)]))
+            requests.setdefault(edge, []).append((float(position), s, side))
+    vertices, faces = target.vertices, target.faces
+    new_points, removed, added = [], [], []
+    for (a, b), points in requests.items():
+        chain, made = [a], []
+        for position, s, side in sorted(points):
+            if position < 1e-9:
+                ends[s, side] = a
+            elif position > 1.0 - 1e-9:
+                ends[s, side] = b
+            else:
+                vertex = len(vertices) + len(new_points)
+                new_points.append(vertices[a] + position * (vertices[b] - vertices[a]))
+                ends[s, side] = vertex
+                chain.append(vertex)
+                made.append(vertex)
+        if not made:
+            continue
+        chain.append(b)
+        face = int(np.flatnonzero((faces == a).any(axis=1) & (faces == b).any(axis=1))[0])
+        corners = faces[face].tolist()
+        i = corners.index(a)
+        forward = corners[(i + 1) % 3] == b  # the face runs a -> b along the edge
+        c = corners[(i + 2) % 3] if forward else corners[(i + 1) % 3]
+        for p, q in zip(chain[:-1], chain[1:]):
+            added.append([p, q, c] if forward else [p, c, q])
+        removed.append(face)
+    if new_points:
+        vertices = np.vstack([vertices, np.array(new_points)])
+        faces = np.concatenate([np.delete(faces, removed, axis=0), np.array(added, dtype=faces.dtype)])
+    return vertices, faces, ends
 
 
 def geodesic(target: Target, station: float) -> Array:
@@ -175,22 +210,20 @@ def geodesic(target: Target, station: float) -> Array:
     MeshError
         When potpourri3d cannot trace the path (a broken or non-manifold mesh).
     """
-    boundary = target.boundary
-    _, segment, t = crossings(boundary, station)
-    x = boundary[:, 0]
-    if segment.size < 2:
-        raise OptionError(
-            f"--station: {station:g} mm is outside the target, whose x runs from "
-            f"{x.min():.3f} to {x.max():.3f} mm"
-        )
-    loop = target.loop
-    vertices, faces = target.vertices, target.faces
-    ends = []
-    for index, position in ((segment[0], t[0]), (segment[-1], t[-1])):
-        edge = (int(loop[index]), int(loop[(index + 1) % len(loop)]))
-        vertices, faces, vertex = _insert_boundary_vertex(vertices, faces, edge, float(position))
-        ends.append(vertex)
-    return _banded_geodesic(vertices, faces, ends, station, target.length, target.source)
+    vertices, faces, ends = insert_boundary_points(target, np.array([station]))
+    return _banded_geodesic(vertices, faces, list(ends[0]), station, target.length, target.source)
+
+
+def geodesics(target: Target, stations: Array) -> list[Array]:
+    """The geodesics at many stations: one solver built on the whole mesh, one query each."""
+    import potpourri3d as pp3d
+
+    vertices, faces, ends = insert_boundary_points(target, np.asarray(stations, dtype=float))
+    try:
+        solver = pp3d.EdgeFlipGeodesicSolver(vertices, faces)
+        return [np.asarray(solver.find_geodesic_path(int(a), int(b)), dtype=float) for a, b in ends]
+    except Exception as error:  # the C++ solver reports a broken mesh as a RuntimeError
+        raise MeshError(f"{target.source}: the geodesics cannot be traced ({error})") from None
 
 
 def _banded_geodesic(

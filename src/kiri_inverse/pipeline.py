@@ -76,6 +76,8 @@ class Design:
         The unit the target file was read in.
     timings : dict
         Seconds each step took, by step name.
+    method, model : str
+        How the precursor was found, and the forward model of the check.
     """
 
     target: Target
@@ -91,6 +93,8 @@ class Design:
     check: Check | None
     units: str
     timings: dict[str, float] = dataclasses.field(default_factory=dict)
+    method: str = "eq4"
+    model: str = "affine"
 
     @property
     def eta_x(self) -> float:
@@ -157,7 +161,8 @@ class Design:
             },
             "repairs": dict(target.repairs),
             "precursor_boundary": self.sheet.boundary.tolist(),
-            "check": None if self.check is None else {"model": "affine", **self.check.as_dict()},
+            "method": self.method,
+            "check": None if self.check is None else {"model": self.model, **self.check.as_dict()},
             "timings_s": dict(self.timings),
         }
 
@@ -184,8 +189,9 @@ class Design:
             f"geodesic    at x = {self.curves.station:.2f} mm: length {self.fit.length:.3f} mm, "
             f"chord {self.fit.chord:.3f} mm, k = {self.fit.k:.4f} (m = {self.fit.m:.4f})",
             f"elastica    free fit k = {self.fit.k_fit:.4f}, RMS {self.fit.fit_rms:.3f} mm",
-            f"Eq. 4       eta_x = {self.eta_x:.4f}   eta_y = {self.eta_y:.4f}   "
-            f"eps_re = {self.eps_re:.4f}",
+            (f"Eq. 4       eta_x = {self.eta_x:.4f}   eta_y = {self.eta_y:.4f}   " if self.method == "eq4"
+             else "isometric   every station's geodesic;   ")
+            + f"eps_re = {self.eps_re:.4f}",
             f"sheet       {width:.2f} x {height:.2f} mm as cut ({self.pattern.size[0]:.2f} x "
             f"{self.pattern.size[1]:.2f} mm without tabs), {len(self.pattern.stations)} ribbons, "
             f"{len(self.pattern.cuts)} cuts (ribbon {self.pattern.ribbon_width:g} mm, "
@@ -200,7 +206,7 @@ class Design:
         if self.check is not None:
             c, length = self.check, self.check.length
             lines.append(
-                f"check       predicted -> target RMS {c.to_target_rms:.3f} mm "
+                f"check       ({self.model}) predicted -> target RMS {c.to_target_rms:.3f} mm "
                 f"({100 * c.to_target_rms / length:.2f} %), max {c.to_target_max:.3f} mm "
                 f"({100 * c.to_target_max / length:.2f} %)"
             )
@@ -275,6 +281,8 @@ def design(
     rules: Rules | None = None,
     sheet_material: Material | None = None,
     strict_strain: bool = False,
+    method: str = "eq4",
+    model: str = "affine",
     progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
@@ -318,6 +326,13 @@ def design(
         The sheet's material (default PET 127 um, the paper's).
     strict_strain : bool
         Refuse a design whose ribbons bend past the material's allowable strain.
+    method : {"eq4", "isometric"}
+        How the precursor is found: the paper's Eq. 4 from one geodesic
+        (:mod:`kiri_inverse.mapping`), or every station's geodesic
+        (:mod:`kiri_inverse.isometric`).
+    model : {"affine", "mechanics"}
+        The forward model of the check (:mod:`kiri_inverse.forward`,
+        :mod:`kiri_inverse.mechanics`).
     progress : callable, optional
         Called with each step's name (``"load"``, ``"open"``, ``"orient"``,
         ``"extract"``, ``"fit"``, ``"map"``, ``"pattern"``, ``"forward"``, ``"check"``)
@@ -356,8 +371,15 @@ def design(
         curves = extract(oriented, station)
     with clock("fit"):
         fit = fit_elastica(curves.geodesic)
+    if method not in ("eq4", "isometric") or model not in ("affine", "mechanics"):
+        raise OptionError(f"--method must be eq4 or isometric and --model affine or mechanics, not {method!r}, {model!r}")
     with clock("map"):
-        precursor = map_eq4(curves.boundary, fit.length, fit.chord)
+        if method == "isometric":
+            from .isometric import map_isometric
+
+            precursor = map_isometric(oriented)
+        else:
+            precursor = map_eq4(curves.boundary, fit.length, fit.chord)
     with clock("pattern"):
         pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
     with clock("sheet"):
@@ -374,7 +396,13 @@ def design(
     predicted = result = None
     if check:
         with clock("forward"):
-            predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
+            if model == "mechanics":
+                from .mechanics import solve
+
+                predicted = solve(pattern.boundary, pattern.stations, precursor.eps_re, sheet_material,
+                                  pattern.ribbon_width, pattern.boundary_width).predicted
+            else:
+                predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
         with clock("check"):
             result = compare(
                 predicted.vertices,
@@ -399,6 +427,8 @@ def design(
         check=result,
         units=units,
         timings=clock.timings,
+        method=method,
+        model=model,
     )
 
 
