@@ -88,12 +88,14 @@ def mesh_from_arrays(
     source: str = "<arrays>",
     scale: float = 1.0,
     strict: bool = False,
+    merge: bool = True,
 ) -> Mesh:
     """Check and clean a mesh given as arrays; scale it to millimetres.
 
-    Cleaning merges duplicate vertices, removes degenerate and duplicate faces and,
-    when the mesh is in several pieces, keeps the largest (``strict`` refuses instead).
-    What was changed is recorded in ``Mesh.repairs``.
+    Cleaning merges duplicate vertices (unless ``merge`` is false: the caller has joined
+    them already), removes degenerate and duplicate faces and, when the mesh is in several
+    pieces, keeps the largest (``strict`` refuses instead). What was changed is recorded
+    in ``Mesh.repairs``.
 
     Raises
     ------
@@ -124,7 +126,7 @@ def mesh_from_arrays(
         raise MeshError(
             f"{source}: {int(bad.sum())} vertices have NaN or infinite coordinates"
         )
-    vertices, faces, repairs = _clean(vertices * factor, faces.astype(np.intp), source, strict)
+    vertices, faces, repairs = _clean(vertices * factor, faces.astype(np.intp), source, strict, merge)
     topology = edge_topology(faces)
     if (topology.counts > 2).any():
         raise MeshError(
@@ -149,11 +151,12 @@ def mesh_from_arrays(
 
 
 def _clean(
-    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool, merge: bool
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], dict[str, int]]:
     """Merge vertices, drop degenerate and duplicate faces, keep the largest piece."""
     n_used = int(np.count_nonzero(np.bincount(faces.ravel(), minlength=len(vertices))))
-    vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
+    if merge:
+        vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)
@@ -211,7 +214,8 @@ def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[n
             record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
             corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"].reshape(-1, 3)
             # An STL stores each vertex once per face, bit for bit: join those copies first.
-            bits = np.ascontiguousarray(corners).view(np.uint32).astype(np.uint64)
+            corners = corners + np.float32(0.0)  # -0.0 becomes 0.0, so that the bits agree
+            bits = corners.view(np.uint32).astype(np.uint64)
             first, group = group_equal(hash_rows(bits))
             if np.array_equal(bits[first[group]], bits):
                 return corners[first].astype(float), group.reshape(-1, 3)
@@ -257,7 +261,9 @@ def load_mesh(
     if suffix == ".stl":
         binary = _read_binary_stl(path)
         if binary is not None:
-            return mesh_from_arrays(*binary, units=units, source=str(path), scale=scale, strict=strict)
+            # Its vertices are joined already, bit for bit (finer than the merge grid).
+            return mesh_from_arrays(*binary, units=units, source=str(path), scale=scale, strict=strict,
+                                    merge=False)
     import trimesh
 
     try:
