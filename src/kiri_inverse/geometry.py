@@ -32,6 +32,7 @@ __all__ = [
     "polyline_length",
     "sample_surface",
     "signed_area",
+    "upper_half",
     "widths",
 ]
 
@@ -359,6 +360,14 @@ def ribbon_stations(cuts: Array) -> Array:
     """x of the discrete ribbons of parallel cuts ``(c, 2, 2)``: midway between neighbouring cuts."""
     x = np.unique(np.round(cuts[:, 0, 0], 9))
     return 0.5 * (x[1:] + x[:-1])
+
+
+def upper_half(loop: Array) -> Array:
+    """The half of a counter-clockwise loop above its x-extremes, from its left end to its right."""
+    left, right = int(np.argmin(loop[:, 0])), int(np.argmax(loop[:, 0]))
+    order = np.roll(np.arange(len(loop)), -right)
+    stop = int(np.flatnonzero(order == left)[0])
+    return loop[order[: stop + 1]][::-1]
 
 
 def rows_to_mesh(

@@ -23,21 +23,13 @@ import numpy.typing as npt
 
 from .errors import InfeasibleError
 from .extract import geodesics
-from .geometry import polyline_length
+from .geometry import polyline_length, upper_half
 from .mapping import Precursor
 from .orient import Target
 
 __all__ = ["map_isometric"]
 
 Array = npt.NDArray[np.float64]
-
-
-def _upper_half(boundary: Array) -> Array:
-    """Gamma's half at y >= 0, from its left end to its right end."""
-    left, right = int(np.argmin(boundary[:, 0])), int(np.argmax(boundary[:, 0]))
-    order = np.roll(np.arange(len(boundary)), -right)
-    stop = int(np.flatnonzero(order == left)[0])
-    return boundary[order[: stop + 1]][::-1]
 
 
 def map_isometric(target: Target, stations: int | None = None) -> Precursor:
@@ -62,7 +54,7 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
         flat = xs[lengths <= chords * (1 + 1e-6)]
         raise InfeasibleError(f"the target is flat at x = {flat[0]:.2f} mm: a geodesic no longer than its chord")
     # Arc length of the target's upper boundary up to each station and to the right end.
-    upper = _upper_half(boundary)
+    upper = upper_half(boundary)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
     at = np.interp(xs, upper[:, 0], arc)  # the upper half runs monotonically in x here
     ds = np.diff(np.concatenate([[0.0], at, [arc[-1]]]))

@@ -36,7 +36,7 @@ from scipy.special import ellipe, ellipk
 from .elastica import chord_ratio, max_modulus, ribbon
 from .errors import InfeasibleError
 from .forward import Predicted, close_ends
-from .geometry import chords
+from .geometry import chords, upper_half
 from .material import Material
 
 __all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "solve"]
@@ -103,11 +103,7 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     """Resample the upper half of a mirror-symmetric boundary into a chain."""
     centre_y = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
     loop = boundary - [0.0, centre_y]
-    left, right = int(np.argmin(loop[:, 0])), int(np.argmax(loop[:, 0]))
-    # Counter-clockwise from the right end runs over the top to the left end.
-    order = np.roll(np.arange(len(loop)), -right)
-    stop = int(np.flatnonzero(order == left)[0])
-    upper = loop[order[: stop + 1]][::-1]  # from the left end to the right, over the top
+    upper = upper_half(loop).copy()  # from the left end to the right, over the top
     upper[0, 1] = upper[-1, 1] = 0.0
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
     s = np.linspace(0.0, arc[-1], segments + 1)
