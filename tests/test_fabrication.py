@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import re
 
 import numpy as np
 import pytest
-from shapely.geometry import LineString, Point, Polygon
+from shapely.geometry import Point, Polygon
 
 import kiri_inverse as ki
 from kiri_inverse.cli import main

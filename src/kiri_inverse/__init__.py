@@ -36,7 +36,7 @@ _EXPORTS = {
 
 __all__ = ["__version__", *sorted(_EXPORTS)]
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the lazily exported names, for type checkers
     from .pipeline import Design, design
     from .dxf import write_dxf
     from .errors import (
