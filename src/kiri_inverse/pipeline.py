@@ -346,6 +346,8 @@ def design(
         ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_strain``
         bends too far).
     """
+    if method not in ("eq4", "isometric") or model not in ("affine", "mechanics"):
+        raise OptionError(f"--method must be eq4 or isometric and --model affine or mechanics, not {method!r}, {model!r}")
     rules = rules or Rules()
     sheet_material = sheet_material or material()
     name = Path(target).stem if isinstance(target, str | os.PathLike) else "kiri-inverse"
@@ -362,7 +364,7 @@ def design(
             # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
             first = orient(mesh, stretch_axis, force=force)
             fit = fit_elastica(extract(first, None).geodesic)
-            eta_x = map_eq4(first.boundary, fit.length, fit.chord).eta_x
+            eta_x = _precursor(method, first, first.boundary, fit).eta_x
             factor = sheet_length / (eta_x * first.length)
             mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
     with clock("orient"):
@@ -371,15 +373,8 @@ def design(
         curves = extract(oriented, station)
     with clock("fit"):
         fit = fit_elastica(curves.geodesic)
-    if method not in ("eq4", "isometric") or model not in ("affine", "mechanics"):
-        raise OptionError(f"--method must be eq4 or isometric and --model affine or mechanics, not {method!r}, {model!r}")
     with clock("map"):
-        if method == "isometric":
-            from .isometric import map_isometric
-
-            precursor = map_isometric(oriented)
-        else:
-            precursor = map_eq4(curves.boundary, fit.length, fit.chord)
+        precursor = _precursor(method, oriented, curves.boundary, fit)
     with clock("pattern"):
         pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
     with clock("sheet"):
@@ -430,6 +425,15 @@ def design(
         method=method,
         model=model,
     )
+
+
+def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], fit: ElasticaFit) -> Precursor:
+    """The precursor by the chosen method: Eq. 4 from G's fit, or every station's geodesic."""
+    if method == "isometric":
+        from .isometric import map_isometric
+
+        return map_isometric(target)
+    return map_eq4(boundary, fit.length, fit.chord)
 
 
 class _Clock:
