@@ -35,8 +35,8 @@ Array = npt.NDArray[np.float64]
 def map_isometric(target: Target, stations: int | None = None) -> Precursor:
     """The isometric precursor of a target (design frame, centred like Gamma).
 
-    ``stations`` geodesics are measured, evenly across the target (default one per mm
-    of its length, 40 to 200).
+    ``stations`` geodesics are measured, evenly across the target (default 120, the
+    same at any scale, so that the design scales with the target).
 
     Raises
     ------
@@ -45,7 +45,7 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
     """
     boundary = target.boundary
     x0, x1 = boundary[:, 0].min(), boundary[:, 0].max()
-    count = stations or int(np.clip(round(x1 - x0), 40, 200))
+    count = stations or 120
     xs = np.linspace(x0, x1, count + 2)[1:-1]
     paths = geodesics(target, xs)
     lengths = np.array([polyline_length(p) for p in paths])
