@@ -4,12 +4,21 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from kiri_inverse import shapes
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# CI replays the same examples every run (a found failure is kept in .hypothesis
+# locally); a developer's runs keep exploring new ones.
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 def ellipsoid_half_width(a: float = 40.0, b: float = 25.0):
