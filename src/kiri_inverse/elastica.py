@@ -50,7 +50,7 @@ def ellipeinc(phi: npt.ArrayLike, m: float) -> Array:
     Carlson's form ``sin(phi) R_F(c, d, 1) - (m/3) sin(phi)^3 R_D(c, d, 1)`` with
     ``c = cos(phi)^2``, ``d = 1 - m sin(phi)^2``.
 
-    >>> float(round(ellipeinc(np.pi / 2, 0.36), 9)) == round(float(ellipe(0.36)), 9)
+    >>> abs(float(ellipeinc(np.pi / 2, 0.36)) - float(ellipe(0.36))) < 1e-14
     True
     """
     phi = np.asarray(phi, dtype=float)
