@@ -1,9 +1,11 @@
 """The whole inverse design in one call: target mesh -> precursor -> pattern -> check.
 
->>> import kiri_inverse                                        # doctest: +SKIP
->>> result = kiri_inverse.design("targets/vase.stl")          # doctest: +SKIP
->>> result.eps_re, result.pattern.size                        # doctest: +SKIP
->>> result.write_dxf("vase.dxf")                              # doctest: +SKIP
+Example (from the repository's root)::
+
+    import kiri_inverse
+    result = kiri_inverse.design("targets/vase.stl")
+    result.eps_re, result.pattern.size
+    result.write_dxf("vase.dxf")
 """
 
 from __future__ import annotations
