@@ -233,10 +233,14 @@ class Design:
         write_json(self.report(), path)
 
     def deviation(self) -> npt.NDArray[np.float64]:
-        """Distance (mm) from each vertex of the predicted surface to the target."""
+        """Distance (mm) from each vertex of the predicted surface to the target (computed once)."""
         if self.predicted is None:
             raise OptionError("this design was made without the forward check")
-        return surface_distance(self.predicted.vertices, self.target.vertices, self.target.faces)
+        cached = self.__dict__.get("_deviation")
+        if cached is None:
+            cached = surface_distance(self.predicted.vertices, self.target.vertices, self.target.faces)
+            object.__setattr__(self, "_deviation", cached)  # a cache on a frozen dataclass
+        return cached
 
     def write_predicted(self, path: str | os.PathLike[str]) -> None:
         """Write the predicted surface (design frame, mm): STL, or PLY or GLB coloured by
