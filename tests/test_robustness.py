@@ -192,3 +192,35 @@ def test_corrupted_files_give_a_clean_error_or_a_design(tmp_path_factory, cut, f
 def test_mesh_from_arrays_refuses_non_triangles():
     with pytest.raises(ki.MeshError, match="faces must be triangles"):
         mesh_from_arrays(np.zeros((4, 3)), np.array([[0, 1, 2, 3]]))
+
+
+def test_issue_5_closed_solid_from_an_stl_in_metres_with_a_seam(tmp_path):
+    """A revolved solid whose seam differs by rounding (sin 2 pi = -2e-16) must close."""
+    from kiri_inverse.files import write_mesh
+
+    profile = shapes.vase_half_width(100.0, 60.0, 0.55)
+    vertices, faces = revolved(*profile)
+    path = tmp_path / "vase-m.stl"
+    write_mesh(vertices / 1000.0, faces, path)
+    from_file = ki.design(path, units="m", check=False)
+    from_arrays = ki.design((vertices, faces), check=False)
+    assert from_file.target.repairs["cut_closed"] == 1
+    assert from_file.eps_re == pytest.approx(from_arrays.eps_re, abs=2e-3)
+
+
+def test_a_boundary_enclosing_no_area_is_refused():
+    """A solid of revolution whose seam was left open (its two sides 1e-4 mm apart)."""
+    profile = shapes.vase_half_width(100.0, 60.0, 0.55)
+    vertices, faces = revolved(*profile, stations=60, around=48)
+    rows = vertices[:-2].reshape(60, 49, 3)
+    seam = rows[:, -1].copy()
+    seam[:, 1] += 1e-4
+    opened = np.concatenate([rows[:, :-1].reshape(-1, 3), seam, vertices[-2:]])
+    # Re-index: the last column of each row now lives after all the others.
+    index = np.arange(60 * 49).reshape(60, 49)
+    new = np.empty(60 * 49 + 2, dtype=int)
+    new[index[:, :-1].ravel()] = np.arange(60 * 48)
+    new[index[:, -1]] = 60 * 48 + np.arange(60)
+    new[-2:] = [60 * 49, 60 * 49 + 1]
+    with pytest.raises(ki.MeshError, match="encloses no area"):
+        ki.design((opened, new[faces]), check=False)

@@ -261,9 +261,9 @@ def load_mesh(
     if suffix == ".stl":
         binary = _read_binary_stl(path)
         if binary is not None:
-            # Its vertices are joined already, bit for bit (finer than the merge grid).
-            return mesh_from_arrays(*binary, units=units, source=str(path), scale=scale, strict=strict,
-                                    merge=False)
+            # Its bit-identical copies are joined; the merge grid still joins near copies
+            # (a seam whose two sides differ by rounding, -0.0 and 1e-16).
+            return mesh_from_arrays(*binary, units=units, source=str(path), scale=scale, strict=strict)
     import trimesh
 
     try:

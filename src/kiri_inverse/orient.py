@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from .defaults import ROUNDNESS, SYMMETRY_TOLERANCE
 from .errors import MeshError, OptionError
-from .geometry import chords, signed_area
+from .geometry import chords, perimeter, signed_area
 from .load import Mesh
 
 __all__ = ["Target", "mirror_asymmetry", "orient", "parse_axis"]
@@ -157,6 +157,11 @@ def orient(
     axis = axis / np.linalg.norm(axis)
     rotation = np.array([axis, np.cross(normal, axis), normal])
     planar = (ring - centre) @ rotation.T
+    if abs(signed_area(planar[:, :2])) < 1e-6 * perimeter(planar[:, :2]) ** 2:
+        raise MeshError(
+            f"{mesh.source}: the open boundary encloses no area (a seam left open?); a target's "
+            "boundary is the sheet's outline"
+        )
     low, high = planar[:, :2].min(axis=0), planar[:, :2].max(axis=0)
     shift = np.array([0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1]), 0.0])
     if stretch_axis is None and _centroid_x(planar[:, :2] - shift[:2]) < 0:
