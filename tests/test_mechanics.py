@@ -68,8 +68,8 @@ def test_circle_turns_into_an_oval_along_x_unlike_the_affine_ellipse(circle):
     assert width == pytest.approx(78.0) and height < 60.0 and width / height > 1.5
     affine = forward(circle.boundary, circle.stations, 0.3)
     # Ring bending gives ribbons their own k: the middle ones buckle most.
-    assert np.ptp(solution.moduli) > 0.1
-    assert solution.moduli[len(solution.moduli) // 2] == pytest.approx(solution.moduli.max(), abs=0.02)
+    assert np.ptp(solution.predicted.moduli) > 0.1
+    assert solution.predicted.moduli[len(solution.predicted.moduli) // 2] == pytest.approx(solution.predicted.moduli.max(), abs=0.02)
     assert abs(height - 60 * affine.r) > 0.5  # not the affine ellipse
 
 

@@ -34,7 +34,7 @@ import numpy.typing as npt
 
 from .curvature import analyse
 from .errors import InfeasibleError, OptionError, TargetFileError
-from .forward import Predicted, forward, strain_limit
+from .forward import Predicted, forward, pop_signs, strain_limit
 from .pattern import Pattern, make_pattern
 
 __all__ = [
@@ -151,21 +151,13 @@ def layout_pattern(layout: Layout) -> Pattern:
                     (x, y0), (_, y1) = line.coords[0], line.coords[-1]
                     kept.append([[x, min(y0, y1)], [x, max(y0, y1)]])
     cuts = np.asarray(kept, dtype=float) - low
-    inner = [pattern.inner + offset - low for _, pattern, offset in pieces]
     return Pattern(
         boundary=outline - low,
-        inner=np.concatenate(inner),
         cuts=cuts,
         ribbon_width=layout.ribbon_width,
         boundary_width=layout.boundary_width,
         centre=0.5 * (outline.min(axis=0) + outline.max(axis=0)) - low,
     )
-
-
-def _pop_signs(pop: str, count: int) -> Array:
-    """One sign per ribbon from a pop pattern, repeated along the unit."""
-    signs = np.array([1.0 if c == "+" else -1.0 for c in pop])
-    return np.resize(signs, count)
 
 
 def stretch_layout(layout: Layout, strain: float) -> tuple[Predicted, list[Predicted], Array]:
@@ -188,7 +180,7 @@ def stretch_layout(layout: Layout, strain: float) -> tuple[Predicted, list[Predi
                 f"strain {strain:.4g} is outside what unit {index + 1} ({unit.shape}) takes: (0, {limit:.4g})"
             )
         shape = forward(pattern.boundary, pattern.stations, strain,
-                        pop=_pop_signs(unit.pop, len(pattern.stations)))
+                        pop=pop_signs(unit.pop, len(pattern.stations)))
         # Place the unit where the stretch moves its centre.
         own = 0.5 * (pattern.boundary.min(axis=0) + pattern.boundary.max(axis=0)) + offset - offset0 - centre
         move = np.array([(1.0 + strain) * own[0], shape.r * own[1], 0.0])
@@ -225,6 +217,7 @@ def _merged(units: list[Predicted]) -> Predicted:
         k=float(np.mean([u.k for u in units])),
         r=float(np.mean([u.r for u in units])),
         eps=units[0].eps,
+        moduli=np.concatenate([u.moduli for u in units]),
     )
 
 

@@ -33,8 +33,10 @@ __all__ = [
     "chord_ratio",
     "ellipeinc",
     "end_angle",
+    "end_force",
     "fit_elastica",
     "max_modulus",
+    "moduli_from_chord_ratios",
     "modulus_from_chord_ratio",
     "peak_curvature",
     "ribbon",
@@ -88,8 +90,9 @@ def modulus_from_chord_ratio(r: float) -> float:
     return float(brentq(lambda k: float(chord_ratio(k)) - r, 0.0, max_modulus(), xtol=1e-15))
 
 
-def rise(length: npt.ArrayLike, k: float) -> Array:
-    """Midpoint rise ``A = k L / K`` of a ribbon of flat length ``L``."""
+def rise(length: npt.ArrayLike, k: npt.ArrayLike) -> Array:
+    """Midpoint rise ``A = k L / K`` of ribbons of flat length ``L`` (elementwise)."""
+    k = np.asarray(k, dtype=float)
     return np.asarray(k * np.asarray(length, dtype=float) / ellipk(k * k))
 
 
@@ -103,11 +106,30 @@ def peak_curvature(length: npt.ArrayLike, k: float) -> Array:
     return np.asarray(4.0 * k * ellipk(k * k) / np.asarray(length, dtype=float))
 
 
-def bending_energy(length: float, k: float, bending_stiffness: float) -> float:
-    """Bending energy ``U = 8 EI K (E - (1 - k^2) K) / L`` of one ribbon."""
-    m = k * k
+def bending_energy(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
+    """Bending energy ``U = 8 EI K (E - (1 - k^2) K) / L`` of ribbons (elementwise)."""
+    m = np.asarray(k, dtype=float) ** 2
     K, E = ellipk(m), ellipe(m)
-    return float(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / length)
+    return np.asarray(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / np.asarray(length, dtype=float))
+
+
+def end_force(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
+    """Compressive end force ``P = EI lam^2 = 4 EI K^2 / L^2`` (``-dU/dchord``; Euler's at k = 0)."""
+    K = ellipk(np.asarray(k, dtype=float) ** 2)
+    return np.asarray(4.0 * bending_stiffness * K**2 / np.asarray(length, dtype=float) ** 2)
+
+
+@cache
+def _ratio_table() -> tuple[Array, Array]:
+    k = np.linspace(0.0, max_modulus(), 20001)
+    return chord_ratio(k)[::-1], k[::-1]  # chord ratio ascending
+
+
+def moduli_from_chord_ratios(ratios: npt.ArrayLike) -> Array:
+    """Vectorized :func:`modulus_from_chord_ratio` by a fine table (k to ~1e-8); 0 where the
+    ratio is 1 or more (a taut ribbon, flat)."""
+    table_r, table_k = _ratio_table()
+    return np.asarray(np.interp(np.clip(ratios, 0.0, 1.0), table_r, table_k))
 
 
 def ribbon(length: float, k: float, samples: int) -> tuple[Array, Array, Array]:

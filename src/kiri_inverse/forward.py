@@ -26,7 +26,7 @@ from .elastica import modulus_from_chord_ratio, ribbon, rise
 from .errors import InfeasibleError
 from .geometry import chords, perimeter, perimeter_preserving_scale, rows_to_mesh, widths
 
-__all__ = ["Predicted", "close_ends", "forward", "strain_limit"]
+__all__ = ["Predicted", "close_ends", "forward", "place_ribbons", "pop_signs", "strain_limit"]
 
 Array = npt.NDArray[np.float64]
 
@@ -53,6 +53,8 @@ class Predicted:
         The points of each ribbon, from its end at low y to the one at high y.
     k, r, eps : float
         The common modulus, chord ratio and the strain.
+    moduli : (q,) float
+        Each ribbon's modulus (all ``k`` in the affine model).
     """
 
     vertices: Array
@@ -66,6 +68,40 @@ class Predicted:
     k: float
     r: float
     eps: float
+    moduli: Array
+
+
+def pop_signs(pop: str, count: int) -> Array:
+    """One sign per ribbon from a pop pattern of ``+`` and ``-``, repeated along the ribbons."""
+    return np.resize(np.array([1.0 if c == "+" else -1.0 for c in pop]), count)
+
+
+def place_ribbons(
+    f: Array, y_mid: Array, lengths: Array, moduli: Array, cos_tilt: Array, pop: Array, samples: int
+) -> tuple[Array, Array, Array]:
+    """Lay each ribbon in its tilted plane (MODEL.md section 3).
+
+    Ribbon ``i``, its chord's midpoint at ``(f, y_mid, 0)``, of flat length ``L`` and modulus
+    ``k``, lies at ``P(s) = (f + w cos a, y_mid + y(s), pop w sin a)``. Returns its points
+    ``(q, samples, 3)``, the midpoints (the backbone, ``(q, 3)``) and the rises ``A``.
+    """
+    sin_tilt = np.sqrt(np.clip(1.0 - cos_tilt**2, 0.0, None))
+    rows = np.empty((len(f), samples, 3))
+    for k in np.unique(moduli):  # one unit ribbon per modulus: once in the affine model
+        pick = moduli == k
+        _, y1, w1 = ribbon(1.0, max(float(k), 1e-6), samples)
+        length = lengths[pick][:, None]
+        rows[pick] = np.stack(
+            [
+                f[pick, None] + length * w1 * cos_tilt[pick, None],
+                y_mid[pick, None] + length * y1,
+                (pop[pick, None] * length) * w1 * sin_tilt[pick, None],
+            ],
+            axis=-1,
+        )
+    amplitude = rise(lengths, moduli)
+    backbone = np.column_stack([f + amplitude * cos_tilt, y_mid, pop * amplitude * sin_tilt])
+    return rows, backbone, amplitude
 
 
 def strain_limit(boundary: Array) -> float:
@@ -136,34 +172,24 @@ def forward(
     ahead = np.minimum(u + 1e-6 * span, x_high - 1e-12 * span)
     behind = np.maximum(u - 1e-6 * span, x_low + 1e-12 * span)
     slope = (widths(loop, ahead) - widths(loop, behind)) / (ahead - behind)
-    amplitude = rise(length, k)
     cos_tilt = np.clip(-rise(slope, k) / stretch, -1.0, 1.0)
-    tilt = np.arccos(cos_tilt)
-    _, y1, w1 = ribbon(1.0, k, samples)
-    f = stretch * u
-    y_mid = r * 0.5 * (low + high)
-    rows = np.stack(
-        [
-            f[:, None] + length[:, None] * w1[None, :] * cos_tilt[:, None],
-            y_mid[:, None] + length[:, None] * y1[None, :],
-            (pop * length)[:, None] * w1[None, :] * np.sin(tilt)[:, None],
-        ],
-        axis=-1,
-    )
+    moduli = np.full(len(u), k)
+    rows, backbone, amplitude = place_ribbons(stretch * u, r * 0.5 * (low + high), length, moduli, cos_tilt,
+                                              pop, samples)
     vertices, faces = close_ends(rows, u, loop, loop * [stretch, r], samples)
-    backbone = np.column_stack([f + amplitude * cos_tilt, y_mid, pop * amplitude * np.sin(tilt)])
     return Predicted(
         vertices=vertices,
         faces=faces,
         stations=u,
         lengths=length,
         rises=pop * amplitude,
-        tilts=tilt,
+        tilts=np.arccos(cos_tilt),
         backbone=backbone,
         ribbons=rows,
         k=k,
         r=r,
         eps=float(eps),
+        moduli=moduli,
     )
 
 

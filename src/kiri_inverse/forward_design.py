@@ -32,7 +32,7 @@ from .curvature import Curvature, analyse, colour_scale
 from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
 from .errors import OptionError
 from .files import write_json, write_mesh
-from .forward import Predicted, forward, strain_limit
+from .forward import Predicted, forward, pop_signs, strain_limit
 from .material import Material
 from .pattern import make_pattern
 
@@ -117,7 +117,7 @@ class ForwardDesign:
             "strain_limit": self.strain_limit,
             "r": self.predicted.r,
             "k": self.predicted.k,
-            "ribbon_k": _ribbon_moduli(self.predicted).tolist(),
+            "ribbon_k": self.predicted.moduli.tolist(),
             "n_ribbons": len(self.predicted.stations),
             "precursor_size_mm": np.ptp(self.boundary, axis=0).tolist(),
             "curvature": self.curvature.as_dict(),
@@ -157,14 +157,6 @@ class ForwardDesign:
         from .preview import draw_forward_preview
 
         draw_forward_preview(self, path)
-
-
-def _ribbon_moduli(predicted: Predicted) -> Array:
-    """Each ribbon's k, from its chord ratio (one value for all in the affine model)."""
-    from .elastica import modulus_from_chord_ratio
-
-    chord = np.linalg.norm(predicted.ribbons[:, -1, :2] - predicted.ribbons[:, 0, :2], axis=1)
-    return np.array([modulus_from_chord_ratio(min(max(c / L, 1e-9), 1 - 1e-12)) for c, L in zip(chord, predicted.lengths)])
 
 
 def signed_colours(values: Array) -> npt.NDArray[np.uint8]:
@@ -260,9 +252,7 @@ def forward_design(
         pattern = make_pattern(outline, ribbon_width or RIBBON_WIDTH, boundary_width or BOUNDARY_WIDTH)
         boundary, stations = pattern.boundary, pattern.stations
     if isinstance(pop, str):
-        from .combinatorial import _pop_signs
-
-        pop = _pop_signs(pop, len(stations))
+        pop = pop_signs(pop, len(stations))
     if model == "mechanics":
         from .material import material
         from .mechanics import solve

@@ -31,26 +31,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
-from scipy.special import ellipe, ellipk
 
-from .elastica import chord_ratio, max_modulus, ribbon
+from .elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
 from .errors import InfeasibleError
-from .forward import Predicted, close_ends
+from .forward import Predicted, close_ends, place_ribbons
 from .geometry import chords, upper_half
 from .material import Material
 
 __all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "solve"]
 
 Array = npt.NDArray[np.float64]
-
-_TABLE_K = np.linspace(0.0, max_modulus(), 20001)
-_TABLE_R = chord_ratio(_TABLE_K)  # falls from 1 to 0
-
-
-def _modulus(ratio: Array) -> Array:
-    """k of the elastica of chord ratio ``ratio`` (0 where ``ratio >= 1``), by a fine table."""
-    return np.interp(np.clip(ratio, 0.0, 1.0), _TABLE_R[::-1], _TABLE_K[::-1])
-
 
 def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
     """Energy of each ribbon and its derivative with respect to its chord.
@@ -59,11 +49,9 @@ def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array
     optimizer sees a smooth function.
     """
     ratio = chord / length
-    k = _modulus(ratio)
-    m = k * k
-    K, E = ellipk(m), ellipe(m)
-    energy = 8.0 * stiffness * K * (E - (1.0 - m) * K) / length
-    force = 4.0 * stiffness * K**2 / length**2
+    k = moduli_from_chord_ratios(ratio)
+    energy = bending_energy(length, k, stiffness)
+    force = end_force(length, k, stiffness)
     taut = ratio >= 1.0
     euler = np.pi**2 * stiffness / length**2
     energy = np.where(taut, -euler * (chord - length), energy)
@@ -149,11 +137,10 @@ class Mechanics:
     Attributes
     ----------
     predicted : Predicted
-        The surface, as the affine model gives it (``k``, ``r``: the ribbons' means).
+        The surface, as the affine model gives it (``moduli``: each ribbon's k, 0 where it
+        is taut and flat; ``k``, ``r``: the ribbons' means).
     boundary : (n, 2) float
         The deformed boundary, both halves, in z = 0 (mm, centred).
-    moduli : (q,) float
-        Each ribbon's k (0 where it is taut and flat).
     energy : float
         The minimum energy (N mm).
     constraint_error : float
@@ -164,7 +151,6 @@ class Mechanics:
 
     predicted: Predicted
     boundary: Array
-    moduli: Array
     energy: float
     constraint_error: float
     phi: Array
@@ -271,29 +257,23 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
     x_attach = (1 - chain.weight) * nodes[chain.node, 0] + chain.weight * nodes[chain.node + 1, 0]
     chord = 2.0 * chain.attachment_y(phi)
     ratio = np.minimum(chord / chain.lengths, 1.0)
-    k = _modulus(ratio)
-    K = ellipk(k * k)
-    amplitude = np.where(k > 0, k * chain.lengths / np.where(K > 0, K, 1.0), 0.0)
+    k = moduli_from_chord_ratios(ratio)
     u = chain.stations
-    slope_a = np.gradient(amplitude, u) if len(u) > 1 else np.zeros_like(u)
+    slope_a = np.gradient(rise(chain.lengths, k), u) if len(u) > 1 else np.zeros_like(u)
     slope_f = np.gradient(x_attach, u) if len(u) > 1 else np.ones_like(u)
     cos_tilt = np.clip(-slope_a / np.where(slope_f > 1e-9, slope_f, 1e-9), -1.0, 1.0)
-    tilt = np.arccos(cos_tilt)
-    rows = np.empty((len(u), samples, 3))
-    for i in range(len(u)):
-        _, y, w = ribbon(chain.lengths[i], max(k[i], 1e-6), samples)
-        y = y * (chord[i] / max(y[-1] - y[0], 1e-12))  # exactly its chord
-        rows[i] = np.column_stack([x_attach[i] + w * cos_tilt[i], y, w * np.sin(tilt[i])])
+    rows, backbone, amplitude = place_ribbons(x_attach, np.zeros_like(u), chain.lengths, k, cos_tilt,
+                                              np.ones_like(u), samples)
     deformed = np.vstack([nodes, nodes[::-1][1:-1] * [1, -1]])
     precursor = np.vstack([chain.flat, chain.flat[::-1][1:-1] * [1, -1]])
     precursor = precursor + [loop[:, 0].min(), 0.0]
     vertices, faces = close_ends(rows, u, precursor, deformed, samples)
-    backbone = np.column_stack([x_attach + amplitude * cos_tilt, np.zeros_like(u), amplitude * np.sin(tilt)])
     predicted = Predicted(
-        vertices=vertices, faces=faces, stations=u, lengths=chain.lengths, rises=amplitude, tilts=tilt,
-        backbone=backbone, ribbons=rows, k=float(np.mean(k)), r=float(np.mean(ratio)), eps=float(eps),
+        vertices=vertices, faces=faces, stations=u, lengths=chain.lengths, rises=amplitude,
+        tilts=np.arccos(cos_tilt), backbone=backbone, ribbons=rows, k=float(np.mean(k)),
+        r=float(np.mean(ratio)), eps=float(eps), moduli=k,
     )
-    return Mechanics(predicted=predicted, boundary=deformed, moduli=k, energy=energy, constraint_error=error, phi=phi)
+    return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi)
 
 
 @dataclass(frozen=True)

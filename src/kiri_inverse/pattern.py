@@ -35,8 +35,6 @@ class Pattern:
     boundary : (n, 2) float
         Gamma^P, the bare precursor boundary, in the sheet frame (mm); the outline
         cut is this with tabs and kerf (see :mod:`kiri_inverse.sheet`).
-    inner : (p, 2) float
-        Inner edge of the boundary ribbon.
     cuts : (c, 2, 2) float
         Each cut's two end points; all parallel to y.
     ribbon_width, boundary_width : float
@@ -46,7 +44,6 @@ class Pattern:
     """
 
     boundary: Array
-    inner: Array
     cuts: Array
     ribbon_width: float
     boundary_width: float
@@ -117,7 +114,6 @@ def make_pattern(
         )
     return Pattern(
         boundary=boundary,
-        inner=np.asarray(inside.exterior.coords)[:-1],
         cuts=np.asarray(cuts, dtype=float),
         ribbon_width=float(ribbon_width),
         boundary_width=float(boundary_width),
