@@ -109,7 +109,10 @@ def read_layout(path: str | os.PathLike[str]) -> Layout:
 
 
 def unit_patterns(layout: Layout) -> list[tuple[Unit, Pattern, Array]]:
-    """Each unit's pattern (its own frame) and the offset of that frame in the layout's."""
+    """Each unit's pattern (its own frame) and the offset of that frame in the layout's.
+
+    The other functions take these as ``pieces``, so that a caller makes them once.
+    """
     from .forward_design import precursor_outline
 
     out = []
@@ -120,7 +123,10 @@ def unit_patterns(layout: Layout) -> list[tuple[Unit, Pattern, Array]]:
     return out
 
 
-def layout_pattern(layout: Layout) -> Pattern:
+Pieces = list[tuple[Unit, Pattern, Array]]
+
+
+def layout_pattern(layout: Layout, pieces: Pieces | None = None) -> Pattern:
     """The whole sheet: the units' union as outline, every unit's cuts.
 
     Raises
@@ -131,7 +137,7 @@ def layout_pattern(layout: Layout) -> Pattern:
     from shapely.geometry import Polygon
     from shapely.ops import unary_union
 
-    pieces = unit_patterns(layout)
+    pieces = pieces if pieces is not None else unit_patterns(layout)
     union = unary_union([Polygon(pattern.boundary + offset) for _, pattern, offset in pieces])
     if union.geom_type != "Polygon":
         raise InfeasibleError(f"layout {layout.name!r}: its units do not touch, so the sheet is not one piece")
@@ -160,7 +166,9 @@ def layout_pattern(layout: Layout) -> Pattern:
     )
 
 
-def stretch_layout(layout: Layout, strain: float) -> tuple[Predicted, list[Predicted], Array]:
+def stretch_layout(
+    layout: Layout, strain: float, pieces: Pieces | None = None
+) -> tuple[Predicted, list[Predicted], Array]:
     """Stretch a combinatorial sheet: the whole shape, each unit's, and each vertex's unit.
 
     Raises
@@ -168,8 +176,8 @@ def stretch_layout(layout: Layout, strain: float) -> tuple[Predicted, list[Predi
     InfeasibleError
         When the strain passes a unit's limit.
     """
-    pieces = unit_patterns(layout)
-    sheet = layout_pattern(layout)
+    pieces = pieces if pieces is not None else unit_patterns(layout)
+    sheet = layout_pattern(layout, pieces)
     centre = 0.5 * (sheet.boundary.min(axis=0) + sheet.boundary.max(axis=0))
     offset0 = np.min([offset for _, _, offset in pieces], axis=0)
     units, labels = [], []

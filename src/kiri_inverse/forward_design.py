@@ -183,8 +183,9 @@ def _layout_design(path: str | os.PathLike[str], strain: float | None) -> Forwar
     strain = check_strain(layout, strain)
     if not (np.isfinite(strain) and strain > 0):
         raise OptionError(f"--strain: must be a positive number, not {strain}")
-    sheet = layout_pattern(layout)
-    predicted, units, _ = stretch_layout(layout, strain)
+    pieces = unit_patterns(layout)
+    sheet = layout_pattern(layout, pieces)
+    predicted, units, _ = stretch_layout(layout, strain, pieces)
     middle = int(np.argmin(np.linalg.norm(predicted.backbone[:, :2], axis=1)))
     half_length = 0.5 * float(np.ptp(sheet.boundary[:, 0]))
     return ForwardDesign(
@@ -192,7 +193,7 @@ def _layout_design(path: str | os.PathLike[str], strain: float | None) -> Forwar
         boundary=sheet.boundary,
         stations=sheet.stations,
         strain=strain,
-        strain_limit=min(strain_limit(pattern.boundary) for _, pattern, _ in unit_patterns(layout)),
+        strain_limit=min(strain_limit(pattern.boundary) for _, pattern, _ in pieces),
         predicted=predicted,
         curvature=analyse(predicted.vertices, predicted.faces, predicted.backbone[middle], half_length),
         units=tuple(unit_curvatures(units, layout)),
