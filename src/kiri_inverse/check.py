@@ -63,13 +63,20 @@ class Check:
 
 def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
     """Distance from each of ``points (n, 3)`` to a triangle mesh."""
-    candidates = min(_CANDIDATES, len(faces))
-    centroids = (vertices[faces[:, 0]] + vertices[faces[:, 1]] + vertices[faces[:, 2]]) / 3.0
-    tree = cKDTree(centroids, balanced_tree=False, compact_nodes=False)
+    return _distance(points, vertices[faces])
+
+
+def _distance(points: Array, triangles: Array) -> Array:
+    """Distance from each of ``points (n, 3)`` to the surface of ``triangles (m, 3, 3)``."""
+    candidates = min(_CANDIDATES, len(triangles))
+    centroids = triangles[:, 0] + triangles[:, 1]
+    centroids += triangles[:, 2]
+    centroids /= 3.0
+    tree = cKDTree(centroids, leafsize=32, balanced_tree=False, compact_nodes=False, copy_data=False)
     _, nearest = tree.query(points, k=candidates, workers=-1)
     nearest = np.asarray(nearest).reshape(len(points), candidates)
     repeated = np.repeat(points, candidates, axis=0)
-    closest = closest_on_triangles(vertices[faces[nearest.ravel()]], repeated)
+    closest = closest_on_triangles(triangles[nearest.ravel()], repeated)
     distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
     return np.asarray(distance.min(axis=1))
 
@@ -90,10 +97,9 @@ def compare(
     seed: int = CHECK_SEED,
 ) -> Check:
     """Distances between a predicted surface and its target, both ways."""
-    on_predicted = sample_surface(predicted_vertices, predicted_faces, samples, seed)
-    on_target = sample_surface(target_vertices, target_faces, samples, seed + 1)
-    to_target = surface_distance(on_predicted, target_vertices, target_faces)
-    to_predicted = surface_distance(on_target, predicted_vertices, predicted_faces)
+    predicted, target = predicted_vertices[predicted_faces], target_vertices[target_faces]
+    to_target = _distance(sample_surface(predicted, samples, seed), target)
+    to_predicted = _distance(sample_surface(target, samples, seed + 1), predicted)
     backbone = point_polyline_distance(predicted_backbone, target_backbone)
     return Check(
         length=float(length),

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from html import escape
 from pathlib import Path
 from typing import TYPE_CHECKING
-from xml.sax.saxutils import escape
 
 from .errors import KiriError, MeshError, OptionError, TargetFileError
 from .files import atomic_write
@@ -213,7 +213,7 @@ def svg_text(sheet: Sheet) -> str:
         f'<g id="engrave" fill="{engrave}" stroke="none" font-family="sans-serif">',
         *(
             f'<text transform="translate({t.x:.4f} {t.y:.4f}) rotate({t.angle:g}) scale(1 -1)" '
-            f'font-size="{t.height:.4f}">{escape(t.words)}</text>'
+            f'font-size="{t.height:.4f}">{escape(t.words, quote=False)}</text>'
             for t in sheet.texts
         ),
         "</g>",

@@ -19,12 +19,12 @@ from functools import cache
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import brentq, minimize_scalar
 from scipy.spatial import cKDTree
 from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
 
 from .defaults import FIT_SAMPLES, FLAT_TOLERANCE
 from .errors import InfeasibleError
+from .numeric import bisect, golden_minimum
 
 __all__ = [
     "ElasticaFit",
@@ -71,7 +71,7 @@ def chord_ratio(k: npt.ArrayLike) -> Array:
 @cache
 def max_modulus() -> float:
     """The modulus at which the chord vanishes (the ribbon's ends meet), ~0.9089."""
-    return float(brentq(lambda k: float(chord_ratio(k)), 0.5, 0.99, xtol=1e-15))
+    return bisect(lambda k: float(chord_ratio(k)), 0.5, 0.99, xtol=1e-15)
 
 
 def modulus_from_chord_ratio(r: float) -> float:
@@ -87,7 +87,7 @@ def modulus_from_chord_ratio(r: float) -> float:
         raise InfeasibleError(
             f"chord ratio {r:.6g} is outside (0, 1): no buckled elastica has it"
         )
-    return float(brentq(lambda k: float(chord_ratio(k)) - r, 0.0, max_modulus(), xtol=1e-15))
+    return bisect(lambda k: float(chord_ratio(k)) - r, 0.0, max_modulus(), xtol=1e-15)
 
 
 def rise(length: npt.ArrayLike, k: npt.ArrayLike) -> Array:
@@ -251,12 +251,7 @@ def fit_elastica(points: Array) -> ElasticaFit:
     errors = [_residual_rms(coords, chord, kk) for kk in grid]
     best = int(np.argmin(errors))
     low, high = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
-    result = minimize_scalar(
-        lambda kk: _residual_rms(coords, chord, kk),
-        bounds=(low, high),
-        method="bounded",
-        options={"xatol": 1e-7},
-    )
+    k_fit, fit_rms = golden_minimum(lambda kk: _residual_rms(coords, chord, kk), low, high, 1e-7)
     return ElasticaFit(
         k=k,
         m=k * k,
@@ -264,6 +259,6 @@ def fit_elastica(points: Array) -> ElasticaFit:
         chord=chord,
         chord_ratio=ratio,
         rms=_residual_rms(coords, chord, k),
-        k_fit=float(result.x),
-        fit_rms=float(result.fun),
+        k_fit=k_fit,
+        fit_rms=fit_rms,
     )

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import minimize_scalar
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
@@ -26,6 +25,7 @@ from scipy.spatial import cKDTree
 from .defaults import GEODESIC_BAND
 from .errors import MeshError, OptionError
 from .geometry import crossings, plane_section, polyline_length, widths
+from .numeric import golden_minimum
 from .orient import Target
 
 __all__ = ["Curves", "backbone", "extract", "geodesic", "geodesics", "insert_boundary_points", "widest_station"]
@@ -74,13 +74,13 @@ def widest_station(boundary: Array) -> float:
     grid = np.linspace(x.min(), x.max(), 1001)[1:-1]
     best = int(np.argmax(widths(boundary, grid)))
     step = grid[1] - grid[0]
-    result = minimize_scalar(
+    station, _ = golden_minimum(
         lambda u: -float(widths(boundary, np.array([u]))[0]),
-        bounds=(grid[best] - step, grid[best] + step),
-        method="bounded",
-        options={"xatol": 1e-9 * (x.max() - x.min())},
+        grid[best] - step,
+        grid[best] + step,
+        1e-9 * (x.max() - x.min()),
     )
-    return float(result.x)
+    return station
 
 
 def _chain(segments: Array, tolerance: float) -> list[Array]:

@@ -10,7 +10,8 @@ from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import brentq
+
+from .numeric import bisect
 
 __all__ = [
     "boundary_loops",
@@ -19,6 +20,7 @@ __all__ = [
     "Topology",
     "edge_topology",
     "group_equal",
+    "sorted_runs",
     "hash_rows",
     "merge_vertices",
     "crossings",
@@ -123,7 +125,7 @@ def perimeter_preserving_scale(loop: Array, fixed_scale: float, fixed_axis: int)
     high = 1.0
     while excess(high) < 0.0:
         high *= 2.0
-    return float(brentq(excess, 0.0, high, xtol=1e-14, rtol=1e-14))
+    return bisect(excess, 0.0, high, xtol=1e-14 * high)
 
 
 def point_polyline_distance(points: Array, polyline: Array) -> Array:
@@ -136,11 +138,10 @@ def point_polyline_distance(points: Array, polyline: Array) -> Array:
     return np.linalg.norm(p - nearest, axis=-1).min(axis=1)
 
 
-def doubled_areas(vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
-    """Twice the area of each triangle (the norm of its edges' cross product)."""
-    origin = vertices[faces[:, 0]]
-    u = vertices[faces[:, 1]] - origin
-    v = vertices[faces[:, 2]] - origin
+def doubled_areas(triangles: Array) -> Array:
+    """Twice the area of each triangle ``(n, 3, 3)`` (the norm of its edges' cross product)."""
+    u = triangles[:, 1] - triangles[:, 0]
+    v = triangles[:, 2] - triangles[:, 0]
     return np.sqrt(
         (u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1]) ** 2
         + (u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2]) ** 2
@@ -148,43 +149,53 @@ def doubled_areas(vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
     )
 
 
-def sample_surface(
-    vertices: Array, faces: npt.NDArray[np.intp], count: int, seed: int
-) -> Array:
-    """``count`` points spread uniformly by area over a triangle mesh, repeatably."""
+def sample_surface(triangles: Array, count: int, seed: int) -> Array:
+    """``count`` points spread uniformly by area over triangles ``(n, 3, 3)``, repeatably."""
     rng = np.random.default_rng(seed)
-    cumulative = np.cumsum(doubled_areas(vertices, faces))
-    face = np.minimum(np.searchsorted(cumulative, rng.random(count) * cumulative[-1]), len(faces) - 1)
+    cumulative = np.cumsum(doubled_areas(triangles))
+    face = np.minimum(np.searchsorted(cumulative, rng.random(count) * cumulative[-1]), len(triangles) - 1)
     u, v = rng.random((2, count))
     flip = u + v > 1.0
     u[flip], v[flip] = 1.0 - u[flip], 1.0 - v[flip]
-    t = vertices[faces[face]]
+    t = triangles[face]
     return t[:, 0] + u[:, None] * (t[:, 1] - t[:, 0]) + v[:, None] * (t[:, 2] - t[:, 0])
 
 
-def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-    """Group equal integer keys: ``(first, group)``.
+def sorted_runs(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Sort integer keys into runs of equal keys: ``(order, starts)``.
 
-    ``first[g]`` is the index of one key of group ``g`` (groups in ascending key
-    order) and ``group[i]`` the group of key ``i``. One argsort: numpy's ``unique``
-    with ``return_inverse`` is several times slower on large arrays.
+    ``keys[order]`` is sorted and its runs of equal keys begin at ``starts``. Small keys
+    are sorted with their index packed in (a plain sort is several times faster than an
+    argsort; numpy's ``unique`` with ``return_inverse`` is slower still).
     """
     count = len(keys)
     index_bits = max(int(count - 1).bit_length(), 1)
     if keys.size and int(keys.min()) >= 0 and int(keys.max()).bit_length() + index_bits <= 63:
-        # Small keys: sort them with their index packed in (a plain sort is several times
-        # faster than an argsort).
-        packed = np.sort((keys.astype(np.int64) << index_bits) | np.arange(count, dtype=np.int64))
+        packed = np.left_shift(keys, index_bits, dtype=np.int64)
+        packed |= np.arange(count, dtype=np.int64)
+        packed.sort()
         order = (packed & ((1 << index_bits) - 1)).astype(np.intp)
         ordered = packed >> index_bits
     else:
         order = np.argsort(keys)
         ordered = keys[order]
     start = np.ones(count, dtype=bool)
-    start[1:] = ordered[1:] != ordered[:-1]
-    group = np.empty(count, dtype=np.intp)
-    group[order] = np.cumsum(start) - 1
-    return order[start], group
+    np.not_equal(ordered[1:], ordered[:-1], out=start[1:])
+    return order, np.flatnonzero(start)
+
+
+def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Group equal integer keys: ``(first, group)``.
+
+    ``first[g]`` is the index of one key of group ``g`` (groups in ascending key
+    order) and ``group[i]`` the group of key ``i``.
+    """
+    order, starts = sorted_runs(keys)
+    labels = np.zeros(len(keys), dtype=np.intp)
+    labels[starts[1:]] = 1
+    group = np.empty(len(keys), dtype=np.intp)
+    group[order] = np.cumsum(labels)
+    return order[starts], group
 
 
 def hash_rows(rows: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
@@ -248,14 +259,16 @@ class Topology(NamedTuple):
 
 def edge_topology(faces: npt.NDArray[np.intp]) -> Topology:
     """The edges of a triangle mesh, how many faces hold each, and the winding's agreement."""
-    directed = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]).astype(np.int64)
-    low, high = directed.min(axis=1), directed.max(axis=1)
+    start = faces.T.ravel().astype(np.int64)  # corner 0 of every face, then 1, then 2
+    end = faces[:, [1, 2, 0]].T.ravel().astype(np.int64)
+    low, high = np.minimum(start, end), np.maximum(start, end)
     size = np.int64(high.max() + 1)
-    first, inverse = group_equal(low * size + high)
-    counts = np.bincount(inverse, minlength=len(first))
-    forward = np.bincount(inverse, weights=directed[:, 0] < directed[:, 1], minlength=len(first))
+    order, starts = sorted_runs(low * size + high)
+    counts = np.diff(starts, append=len(order))
+    forward = np.add.reduceat((start < end)[order], starts)
     shared = counts == 2
     consistent = bool(np.all(forward[shared] == 1))
+    first = order[starts]
     edges = np.column_stack([low[first], high[first]]).astype(np.intp)
     return Topology(edges=edges, counts=counts.astype(np.intp), consistent=consistent)
 

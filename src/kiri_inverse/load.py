@@ -18,6 +18,7 @@ import numpy.typing as npt
 from .defaults import MERGE_TOLERANCE, UNITS
 from .errors import MeshError, OptionError, TargetFileError
 from .geometry import (
+    Topology,
     boundary_loops,
     doubled_areas,
     edge_topology,
@@ -68,13 +69,18 @@ def _units_scale(units: str, scale: float = 1.0) -> float:
     return UNITS[units] * scale
 
 
-def _largest_component(faces: npt.NDArray[np.intp], n_vertices: int) -> tuple[npt.NDArray[np.bool_], int]:
+def _largest_component(
+    faces: npt.NDArray[np.intp], topology: Topology, n_vertices: int
+) -> tuple[npt.NDArray[np.bool_], int]:
     """Faces of the largest edge-connected piece of a mesh, and the number of pieces."""
-    from scipy.sparse import coo_matrix
+    from scipy.sparse import csr_array
     from scipy.sparse.csgraph import connected_components
 
-    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]]])
-    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n_vertices,) * 2)
+    # The edges come sorted (lower index first, then higher): a CSR graph as they are.
+    low, high = topology.edges.T
+    indptr = np.zeros(n_vertices + 1, dtype=np.intp)
+    np.cumsum(np.bincount(low, minlength=n_vertices), out=indptr[1:])
+    graph = csr_array((np.ones(len(low), dtype=np.int8), high, indptr), shape=(n_vertices,) * 2)
     _, label = connected_components(graph, directed=True, connection="weak")
     face_label = label[faces[:, 0]]
     sizes = np.bincount(face_label)
@@ -126,8 +132,7 @@ def mesh_from_arrays(
         raise MeshError(
             f"{source}: {int(bad.sum())} vertices have NaN or infinite coordinates"
         )
-    vertices, faces, repairs = _clean(vertices * factor, faces.astype(np.intp), source, strict, merge)
-    topology = edge_topology(faces)
+    vertices, faces, repairs, topology = _clean(vertices * factor, faces.astype(np.intp), source, strict, merge)
     if (topology.counts > 2).any():
         raise MeshError(
             f"{source}: {int((topology.counts > 2).sum())} edges are shared by more than two faces "
@@ -152,32 +157,29 @@ def mesh_from_arrays(
 
 def _clean(
     vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool, merge: bool
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], dict[str, int]]:
-    """Merge vertices, drop degenerate and duplicate faces, keep the largest piece."""
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], dict[str, int], Topology]:
+    """Merge vertices, drop degenerate and duplicate faces, keep the largest piece; the
+    cleaned mesh's edge topology."""
     n_used = int(np.count_nonzero(np.bincount(faces.ravel(), minlength=len(vertices))))
     if merge:
         vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)
-    doubled_area = doubled_areas(vertices, faces)
+    doubled_area = doubled_areas(vertices[faces])
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
     keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
     faces = faces[keep]
     if len(faces) == 0:
         raise MeshError(f"{source}: every face of the mesh is degenerate")
-    corners = np.sort(faces, axis=1).astype(np.uint64)
-    first, group = group_equal(hash_rows(corners))
-    if np.array_equal(corners[first[group]], corners):
-        duplicate = np.ones(len(faces), dtype=bool)
-        duplicate[first] = False
-    else:  # a hash collision: compare the sorted corners exactly
-        order = np.lexsort(corners.T[::-1])
-        duplicate = np.zeros(len(faces), dtype=bool)
-        duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
-    faces = faces[~duplicate]
+    topology: Topology | None = edge_topology(faces)
+    # A duplicate face puts a third face on one of its edges at least, unless it is a
+    # piece of its own (then it goes with the pieces): look for duplicates only then.
+    if (topology.counts > 2).any():
+        faces = faces[~_duplicates(faces)]
+        topology = edge_topology(faces)
     cleaned = len(faces)
-    largest, pieces = _largest_component(faces, len(vertices))
+    largest, pieces = _largest_component(faces, topology, len(vertices))
     if pieces > 1:
         if strict:
             raise MeshError(
@@ -185,18 +187,36 @@ def _clean(
                 "the largest is used)"
             )
         faces = faces[largest]
+        topology = None  # found again for the piece kept, below
     if len(faces) < n_faces:
         used = np.zeros(len(vertices), dtype=bool)
         used[faces.ravel()] = True
         remap = np.cumsum(used) - 1
         vertices, faces = vertices[used], remap[faces].astype(np.intp)
+        if topology is not None:
+            topology = topology._replace(edges=remap[topology.edges])
     return vertices, faces, {
         "merged_vertices": merged,
         "removed_faces": n_faces - cleaned,
         "dropped_pieces": pieces - 1,
         "dropped_piece_faces": cleaned - len(faces),
         "fixed_winding": 0,
-    }
+    }, edge_topology(faces) if topology is None else topology
+
+
+def _duplicates(faces: npt.NDArray[np.intp]) -> npt.NDArray[np.bool_]:
+    """Which faces repeat an earlier one (the same corners in any order)."""
+    corners = np.sort(faces, axis=1).astype(np.uint64)
+    first, group = group_equal(hash_rows(corners))
+    if np.array_equal(corners[first[group]], corners):
+        duplicate = np.ones(len(faces), dtype=bool)
+        duplicate[first] = False
+        return duplicate
+    # A hash collision: compare the sorted corners exactly.
+    order = np.lexsort(corners.T[::-1])
+    duplicate = np.zeros(len(faces), dtype=bool)
+    duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
+    return duplicate
 
 
 def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]] | None:
