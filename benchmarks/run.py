@@ -1,6 +1,6 @@
-"""Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 10^5 and 10^6 faces.
+"""Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 5 x 10^4, 10^5 and 10^6 faces.
 
-    python benchmarks/run.py [--sizes 1e4 1e5 1e6] [--runs 3] [--out outputs/benchmark.md]
+    python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -80,7 +80,7 @@ def measure(command: list[str]) -> tuple[float, float, int]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", type=float, nargs="+", default=[1e4, 1e5, 1e6])
+    parser.add_argument("--sizes", type=float, nargs="+", default=[1e4, 5e4, 1e5, 1e6])
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmark.md")
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")

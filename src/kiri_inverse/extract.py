@@ -182,7 +182,8 @@ def insert_boundary_points(
         if not made:
             continue
         chain.append(b)
-        face = int(np.flatnonzero((faces == a).any(axis=1) & (faces == b).any(axis=1))[0])
+        around_a = np.flatnonzero(faces.ravel() == a) // 3  # one pass over the faces
+        face = int(around_a[(faces[around_a] == b).any(axis=1)][0])
         corners = faces[face].tolist()
         i = corners.index(a)
         forward = corners[(i + 1) % 3] == b  # the face runs a -> b along the edge
@@ -243,9 +244,9 @@ def _banded_geodesic(
     """
     import potpourri3d as pp3d
 
-    x = vertices[:, 0]
-    face_low = x[faces].min(axis=1)
-    face_high = x[faces].max(axis=1)
+    corner_x = vertices[:, 0][faces]
+    face_low = np.minimum(np.minimum(corner_x[:, 0], corner_x[:, 1]), corner_x[:, 2])
+    face_high = np.maximum(np.maximum(corner_x[:, 0], corner_x[:, 1]), corner_x[:, 2])
     half = GEODESIC_BAND * length
     while True:
         whole = half >= length

@@ -198,13 +198,12 @@ def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], np
     return order[starts], group
 
 
-def hash_rows(rows: npt.NDArray[np.uint64]) -> npt.NDArray[np.uint64]:
-    """Mix the three integer columns of ``rows (n, 3)`` into one 64-bit key per row."""
-    return (
-        rows[:, 0] * np.uint64(0x9E3779B97F4A7C15)
-        + rows[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
-        + rows[:, 2]
-    )
+def hash_rows(rows: npt.NDArray[np.unsignedinteger]) -> npt.NDArray[np.uint64]:
+    """Mix the three unsigned integer columns of ``rows (n, 3)`` into one 64-bit key per row."""
+    key = np.multiply(rows[:, 0], np.uint64(0x9E3779B97F4A7C15), dtype=np.uint64)
+    key += np.multiply(rows[:, 1], np.uint64(0xC2B2AE3D27D4EB4F), dtype=np.uint64)
+    key += rows[:, 2]
+    return key
 
 
 def merge_vertices(

@@ -127,12 +127,14 @@ def mesh_from_arrays(
             f"{source}: a face refers to vertex {int(faces.max())} or {int(faces.min())},"
             f" but there are {len(vertices)} vertices"
         )
-    bad = ~np.isfinite(vertices).all(axis=1)
-    if bad.any():
+    if not np.isfinite(vertices).all():
+        bad = ~np.isfinite(vertices).all(axis=1)
         raise MeshError(
             f"{source}: {int(bad.sum())} vertices have NaN or infinite coordinates"
         )
-    vertices, faces, repairs, topology = _clean(vertices * factor, faces.astype(np.intp), source, strict, merge)
+    if factor != 1.0:
+        vertices = vertices * factor
+    vertices, faces, repairs, topology = _clean(vertices, faces.astype(np.intp, copy=False), source, strict, merge)
     if (topology.counts > 2).any():
         raise MeshError(
             f"{source}: {int((topology.counts > 2).sum())} edges are shared by more than two faces "
@@ -235,7 +237,7 @@ def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[n
             corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"].reshape(-1, 3)
             # An STL stores each vertex once per face, bit for bit: join those copies first.
             corners = corners + np.float32(0.0)  # -0.0 becomes 0.0, so that the bits agree
-            bits = corners.view(np.uint32).astype(np.uint64)
+            bits = corners.view(np.uint32)
             first, group = group_equal(hash_rows(bits))
             if np.array_equal(bits[first[group]], bits):
                 return corners[first].astype(float), group.reshape(-1, 3)
