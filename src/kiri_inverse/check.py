@@ -16,10 +16,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.spatial import cKDTree
 
-from .defaults import CHECK_SAMPLES, CHECK_SEED
 from .geometry import closest_on_triangles, point_polyline_distance, sample_surface
 
-__all__ = ["Check", "colour_map", "compare", "surface_distance"]
+__all__ = ["Check", "Surface", "colour_map", "compare", "surface_distance"]
 
 Array = npt.NDArray[np.float64]
 
@@ -61,24 +60,36 @@ class Check:
         return out
 
 
+class Surface:
+    """A triangle mesh made ready for the check: its triangles, ``samples`` points spread
+    on it by area (``seed``), and a k-d tree over its triangles' centroids.
+
+    Preparing the target's takes most of the check's time on a large target and needs
+    only the target: :func:`kiri_inverse.design` does it while the geodesic is traced.
+    """
+
+    def __init__(self, vertices: Array, faces: npt.NDArray[np.intp], samples: int = 0, seed: int = 0) -> None:
+        self.triangles = vertices[faces]
+        self.samples = sample_surface(self.triangles, samples, seed)
+        centroids = self.triangles[:, 0] + self.triangles[:, 1]
+        centroids += self.triangles[:, 2]
+        centroids /= 3.0
+        self._tree = cKDTree(centroids, leafsize=32, balanced_tree=False, compact_nodes=False, copy_data=False)
+
+    def distance(self, points: Array) -> Array:
+        """Distance from each of ``points (n, 3)`` to the surface."""
+        candidates = min(_CANDIDATES, len(self.triangles))
+        _, nearest = self._tree.query(points, k=candidates, workers=-1)
+        nearest = np.asarray(nearest).reshape(len(points), candidates)
+        repeated = np.repeat(points, candidates, axis=0)
+        closest = closest_on_triangles(self.triangles[nearest.ravel()], repeated)
+        distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
+        return np.asarray(distance.min(axis=1))
+
+
 def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:
     """Distance from each of ``points (n, 3)`` to a triangle mesh."""
-    return _distance(points, vertices[faces])
-
-
-def _distance(points: Array, triangles: Array) -> Array:
-    """Distance from each of ``points (n, 3)`` to the surface of ``triangles (m, 3, 3)``."""
-    candidates = min(_CANDIDATES, len(triangles))
-    centroids = triangles[:, 0] + triangles[:, 1]
-    centroids += triangles[:, 2]
-    centroids /= 3.0
-    tree = cKDTree(centroids, leafsize=32, balanced_tree=False, compact_nodes=False, copy_data=False)
-    _, nearest = tree.query(points, k=candidates, workers=-1)
-    nearest = np.asarray(nearest).reshape(len(points), candidates)
-    repeated = np.repeat(points, candidates, axis=0)
-    closest = closest_on_triangles(triangles[nearest.ravel()], repeated)
-    distance = np.linalg.norm(closest - repeated, axis=1).reshape(len(points), candidates)
-    return np.asarray(distance.min(axis=1))
+    return Surface(vertices, faces).distance(points)
 
 
 def _rms(values: Array) -> float:
@@ -86,20 +97,16 @@ def _rms(values: Array) -> float:
 
 
 def compare(
-    predicted_vertices: Array,
-    predicted_faces: npt.NDArray[np.intp],
+    predicted: Surface,
     predicted_backbone: Array,
-    target_vertices: Array,
-    target_faces: npt.NDArray[np.intp],
+    target: Surface,
     target_backbone: Array,
     length: float,
-    samples: int = CHECK_SAMPLES,
-    seed: int = CHECK_SEED,
 ) -> Check:
-    """Distances between a predicted surface and its target, both ways."""
-    predicted, target = predicted_vertices[predicted_faces], target_vertices[target_faces]
-    to_target = _distance(sample_surface(predicted, samples, seed), target)
-    to_predicted = _distance(sample_surface(target, samples, seed + 1), predicted)
+    """Distances between a predicted surface and its target, both ways, from the points
+    sampled on each (see :class:`Surface`, and ``defaults.CHECK_SAMPLES``)."""
+    to_target = target.distance(predicted.samples)
+    to_predicted = predicted.distance(target.samples)
     backbone = point_polyline_distance(predicted_backbone, target_backbone)
     return Check(
         length=float(length),

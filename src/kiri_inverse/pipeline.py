@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -23,8 +24,8 @@ import numpy as np
 import numpy.typing as npt
 
 from . import __version__
-from .check import Check, colour_map, compare, surface_distance
-from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
+from .check import Check, Surface, colour_map, compare, surface_distance
+from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, UNITS
 from .dxf import write_dxf, write_svg
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
@@ -77,7 +78,8 @@ class Design:
     units : str
         The unit the target file was read in.
     timings : dict
-        Seconds each step took, by step name.
+        Seconds each step took, by step name; ``check_target`` (making the target ready
+        for the check) runs on a second thread alongside ``extract`` to ``forward``.
     method, model : str
         How the precursor was found, and the forward model of the check.
     """
@@ -375,45 +377,45 @@ def design(
             mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
     with clock("orient"):
         oriented = orient(mesh, stretch_axis, force=force)
-    with clock("extract"):
-        curves = extract(oriented, station)
-    with clock("fit"):
-        fit = fit_elastica(curves.geodesic)
-    with clock("map"):
-        precursor = _precursor(method, oriented, curves.boundary, fit)
-    with clock("pattern"):
-        pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
-    with clock("sheet"):
-        laid_out = make_sheet(pattern, precursor.eps_re, sheet_options)
-        checked = check_rules(laid_out, rules)
-        lengths = np.subtract(*chords(pattern.boundary, pattern.stations)[::-1])
-        strain = ribbon_strain(lengths, pattern.stations + laid_out.offset[0], fit.k, sheet_material)
-        if strict_strain and strain.exceeded:
-            raise DesignRuleError(
-                f"the shortest ribbon ({strain.worst_length:.1f} mm) bends to a peak strain of "
-                f"{100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
-                f"{sheet_material.name} (--strict-strain)"
+    # The target's half of the check needs only the target: it is made ready on a second
+    # thread while the geodesic is traced (numpy and the k-d tree let go of the GIL).
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        if check:
+            on_target = clock.alongside(
+                pool, "check_target", Surface, oriented.vertices, oriented.faces, CHECK_SAMPLES, CHECK_SEED + 1
             )
-    predicted = result = None
-    if check:
-        with clock("forward"):
-            if model == "mechanics":
-                from .mechanics import solve
+        with clock("extract"):
+            curves = extract(oriented, station)
+        with clock("fit"):
+            fit = fit_elastica(curves.geodesic)
+        with clock("map"):
+            precursor = _precursor(method, oriented, curves.boundary, fit)
+        with clock("pattern"):
+            pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
+        with clock("sheet"):
+            laid_out = make_sheet(pattern, precursor.eps_re, sheet_options)
+            checked = check_rules(laid_out, rules)
+            lengths = np.subtract(*chords(pattern.boundary, pattern.stations)[::-1])
+            strain = ribbon_strain(lengths, pattern.stations + laid_out.offset[0], fit.k, sheet_material)
+            if strict_strain and strain.exceeded:
+                raise DesignRuleError(
+                    f"the shortest ribbon ({strain.worst_length:.1f} mm) bends to a peak strain of "
+                    f"{100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
+                    f"{sheet_material.name} (--strict-strain)"
+                )
+        predicted = result = None
+        if check:
+            with clock("forward"):
+                if model == "mechanics":
+                    from .mechanics import solve
 
-                predicted = solve(pattern.boundary, pattern.stations, precursor.eps_re, sheet_material,
-                                  pattern.ribbon_width, pattern.boundary_width).predicted
-            else:
-                predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
-        with clock("check"):
-            result = compare(
-                predicted.vertices,
-                predicted.faces,
-                predicted.backbone,
-                oriented.vertices,
-                oriented.faces,
-                curves.backbone,
-                oriented.length,
-            )
+                    predicted = solve(pattern.boundary, pattern.stations, precursor.eps_re, sheet_material,
+                                      pattern.ribbon_width, pattern.boundary_width).predicted
+                else:
+                    predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
+            with clock("check"):
+                on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
+                result = compare(on_predicted, predicted.backbone, on_target.result(), curves.backbone, oriented.length)
     return Design(
         target=oriented,
         curves=curves,
@@ -448,6 +450,19 @@ class _Clock:
     def __init__(self, progress: Callable[[str], None] | None) -> None:
         self.timings: dict[str, float] = {}
         self.progress = progress
+
+    def alongside(self, pool: ThreadPoolExecutor, step: str, function: Callable[..., Any], *args: Any) -> Future[Any]:
+        """Run ``function(*args)`` on the ``pool``'s thread, timed as ``step``."""
+        self.timings[step] = 0.0  # its place among the steps, whenever it ends
+
+        def timed() -> Any:
+            start = time.perf_counter()
+            try:
+                return function(*args)
+            finally:
+                self.timings[step] = time.perf_counter() - start
+
+        return pool.submit(timed)
 
     @contextmanager
     def __call__(self, step: str) -> Iterator[None]:
