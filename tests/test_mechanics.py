@@ -122,3 +122,41 @@ def test_the_check_can_run_the_mechanics_model():
     result = ki.design(ROOT / "targets" / "spheroid.stl", model="mechanics")
     assert result.report()["check"]["model"] == "mechanics"
     assert result.check.to_predicted_rms < 0.05 * result.check.length
+
+
+def test_the_chain_starts_on_the_axis_at_straight_end_edges():
+    # A square's and a biconcave sheet's end edges are straight and upright: the chain must
+    # start at their middles, on the axis, where the tabs pull (not at a corner).
+    for spec in ("rectangle:60x60", "biconcave:40x100:60"):
+        chain = centred_chain(make_pattern(precursor_outline(spec), 1.5, 1.5), segments=160)
+        nodes = chain.nodes(chain.phi0)
+        assert nodes[0] == pytest.approx([0.0, 0.0]) and nodes[-1, 1] == pytest.approx(0.0, abs=1e-9)
+        assert nodes[-1, 0] == pytest.approx(np.ptp(precursor_outline(spec)[:, 0]), rel=3e-3)  # corners cut
+        assert np.degrees(chain.phi0[0]) == pytest.approx(90.0) and nodes[1:-1, 1].min() > 0
+
+
+def test_the_upper_half_never_passes_through_its_mirror_image():
+    pattern = make_pattern(precursor_outline("biconcave:40x100:60"), 0.75, 0.75)
+    for eps in (0.3, 1.4):
+        solution = solve(pattern.boundary, pattern.stations, eps, PET, 0.75, 0.75)
+        upper = solution.boundary[: len(solution.boundary) // 2 + 1]
+        assert upper[:, 1].min() > -1e-8 and solution.constraint_error < 1e-8
+        assert np.ptp(solution.boundary[:, 0]) == pytest.approx((1 + eps) * 40.0, abs=1e-8)
+
+
+def test_isometric_half_widths_keep_the_boundary_length_where_geodesics_change_too_fast():
+    from scipy.optimize import lsq_linear
+
+    from kiri_inverse.isometric import _half_width_steps
+
+    ds = np.array([1.2, 1.0, 1.0, 1.0, 1.5])
+    feasible = np.array([1.0, 1.5, 2.0, 1.2])
+    np.testing.assert_allclose(_half_width_steps(feasible, ds), np.diff(np.r_[0.0, feasible, 0.0]))
+    wanted = np.array([1.0, 5.0, 5.5, 1.0])  # 1 -> 5 over an arc of 1: too fast
+    steps = _half_width_steps(wanted, ds)
+    assert np.all(np.abs(steps) <= ds + 1e-12) and abs(steps.sum()) < 1e-9
+    # The least-squares optimum, found again by another solver (the ends' condition as a
+    # heavily weighted row).
+    below = np.tril(np.ones((4, 5)))
+    other = lsq_linear(np.vstack([below, 1e6 * np.ones(5)]), np.r_[wanted, 0.0], bounds=(-ds, ds)).x
+    np.testing.assert_allclose(below @ steps, below @ other, atol=1e-5)

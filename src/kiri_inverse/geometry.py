@@ -375,11 +375,31 @@ def ribbon_stations(cuts: Array) -> Array:
 
 
 def upper_half(loop: Array) -> Array:
-    """The half of a counter-clockwise loop above its x-extremes, from its left end to its right."""
-    left, right = int(np.argmin(loop[:, 0])), int(np.argmax(loop[:, 0]))
-    order = np.roll(np.arange(len(loop)), -right)
-    stop = int(np.flatnonzero(order == left)[0])
-    return loop[order[: stop + 1]][::-1]
+    """The part of a counter-clockwise loop at ``y >= 0``, from where it crosses the x axis
+    on the left to where it crosses it on the right (the loop taken as symmetric about
+    ``y = 0``). A crossing inside an edge, such as the middle of a straight end edge, is
+    put in as a point.
+
+    >>> upper_half(np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])).tolist()
+    [[-1.0, 0.0], [-1.0, 1.0], [1.0, 1.0], [1.0, 0.0]]
+    """
+    y = loop[:, 1]
+    following = np.roll(np.arange(len(loop)), -1)
+    up = np.flatnonzero((y < 0) & (y[following] >= 0))  # CCW: rising through the axis on the right
+    down = np.flatnonzero((y >= 0) & (y[following] < 0))  # and falling through it on the left
+
+    def crossing(i: int) -> Array:
+        a, b = loop[i], loop[following[i]]
+        return a + (0.0 - a[1]) / (b[1] - a[1]) * (b - a)
+
+    rise = max(up, key=lambda i: crossing(i)[0])
+    fall = min(down, key=lambda i: crossing(i)[0])
+    count = (fall - rise) % len(loop)  # the vertices from just after the rise to the fall
+    between = loop[(rise + 1 + np.arange(count)) % len(loop)]
+    half = np.vstack([[crossing(rise)], between, [crossing(fall)]])[::-1]
+    keep = np.ones(len(half), dtype=bool)
+    keep[1:] = np.any(np.diff(half, axis=0) != 0.0, axis=1)  # a crossing at a vertex
+    return half[keep]
 
 
 def rows_to_mesh(

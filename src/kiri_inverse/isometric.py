@@ -4,13 +4,17 @@ Eq. 4 takes one geodesic and scales the whole boundary by two factors. Here ever
 station of the target has its own geodesic, measured with one solver build and a
 query each (:func:`kiri_inverse.extract.geodesics`):
 
-- each ribbon keeps its length: the precursor's chord at that station is the length
-  of the station's geodesic;
+- each ribbon keeps its length: the precursor's half-width at a station is half the
+  station's geodesic;
 - the boundary ribbon keeps its length locally: between two neighbouring stations the
-  precursor's boundary is as long as the target's, so the stations' spacing in the
-  precursor is ``du = sqrt(ds^2 - dh^2)`` (``ds`` the target boundary's arc between them,
-  ``dh`` the change of the precursor's half-width); the same from the outermost
-  stations to the sheet's ends on the axis;
+  precursor's boundary is exactly as long as the target's (``ds``), so the stations'
+  spacing in the precursor is ``du = sqrt(ds^2 - dh^2)``, ``dh`` the change of the
+  half-width; the same from the outermost stations to the sheet's ends on the axis;
+- where both cannot hold, because the geodesics change faster than the boundary allows
+  (``|dh| > ds``, near a steep boundary such as the droplet's round end), the boundary
+  keeps its length and the half-widths are the nearest to the geodesics' in least
+  squares with ``|dh| <= ds`` (a small convex problem): those ribbons are shorter than
+  their geodesics;
 - ``eps_re`` is the ratio of the ends' separations, target over precursor, less one.
 
 The target is taken as mirror-symmetric about the xz plane (as :func:`orient` checks).
@@ -58,11 +62,11 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
     at = np.interp(xs, upper[:, 0], arc)  # the upper half runs monotonically in x here
     ds = np.diff(np.concatenate([[0.0], at, [arc[-1]]]))
-    half = np.concatenate([[0.0], lengths / 2.0, [0.0]])
-    dh = np.diff(half)
+    dh = _half_width_steps(lengths / 2.0, ds)
     du = np.sqrt(np.maximum(ds**2 - dh**2, 0.0))
     u = np.concatenate([[0.0], np.cumsum(du)])
-    top = np.column_stack([u, half])
+    top = np.column_stack([u, np.concatenate([[0.0], np.cumsum(dh)])])
+    top[-1, 1] = 0.0
     loop = np.vstack([top[::-1], (top * [1, -1])[1:-1]])  # counter-clockwise from the right end
     loop = loop - 0.5 * (loop.min(axis=0) + loop.max(axis=0))
     eps_re = (x1 - x0) / u[-1] - 1.0
@@ -73,3 +77,36 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
         eta_y=float(lengths[widest] / chords[widest]),
         eps_re=float(eps_re),
     )
+
+
+def _half_width_steps(wanted: Array, ds: Array) -> Array:
+    """Steps ``dh`` (``n + 1``) of the half-width from the left end through the ``n``
+    stations to the right end: the half-widths ``cumsum(dh)`` nearest ``wanted`` in least
+    squares, each step no longer than the boundary's arc ``ds`` there, the ends at 0.
+
+    Where the wanted half-widths never change faster than the arc, they are the answer.
+    """
+    steps = np.diff(np.concatenate([[0.0], wanted, [0.0]]))
+    if np.all(np.abs(steps) <= ds):
+        return steps
+    from scipy.optimize import minimize
+
+    n = len(wanted)
+    below = np.tril(np.ones((n, n + 1)))  # half-width at station i = sum of the steps before it
+
+    def objective(dh: Array) -> tuple[float, Array]:
+        error = below @ dh - wanted
+        return float(error @ error), 2.0 * below.T @ error
+
+    result = minimize(
+        objective,
+        np.clip(steps, -ds, ds),
+        jac=True,
+        method="SLSQP",
+        bounds=list(zip(-ds, ds, strict=True)),
+        constraints=[{"type": "eq", "fun": lambda dh: np.array([dh.sum()]), "jac": lambda dh: np.ones((1, n + 1))}],
+        options={"maxiter": 500, "ftol": 1e-14},
+    )
+    if not result.success:
+        raise InfeasibleError(f"the isometric precursor cannot be found: {result.message}")
+    return np.clip(result.x, -ds, ds)

@@ -195,11 +195,15 @@ def solve(
     t = sheet.thickness
     boundary_stiffness = young * t * boundary_width**3 / 12.0
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
-    # The affine model's boundary, rescaled to keep the flat segment lengths: the default
-    # start, and the fallback when a given start does not converge.
+    stiffness = (boundary_stiffness, ribbon_stiffness)
+    # The affine model's boundary (as long as the chain), cut again into the chain's equal
+    # segments: the default start, and the fallback when a given start does not converge.
     r = max(1e-3, _affine_r(chain, target))
     affine = chain.flat * [target / span, r]
-    affine_start = np.arctan2(*np.diff(affine, axis=0)[:, ::-1].T)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(affine, axis=0), axis=1))])
+    even = np.linspace(0.0, arc[-1], segments + 1)
+    resampled = np.column_stack([np.interp(even, arc, affine[:, 0]), np.interp(even, arc, affine[:, 1])])
+    affine_start = np.arctan2(*np.diff(resampled, axis=0)[:, ::-1].T)
 
     def stretch(phi: Array) -> Array:
         end = chain.nodes(phi)[-1]
@@ -208,16 +212,21 @@ def solve(
     def stretch_jacobian(phi: Array) -> Array:
         return chain.step * np.vstack([-np.sin(phi), np.cos(phi)])
 
+    watched = np.arange(1, segments)  # the nodes kept above the axis (all but the ends)
+
     def slack(phi: Array) -> Array:
-        return chain.lengths - 2.0 * chain.attachment_y(phi)
+        # Each ribbon no longer than its chord allows; the upper half above the axis (it
+        # cannot pass through its mirror image, the lower half).
+        return np.concatenate([chain.lengths - 2.0 * chain.attachment_y(phi), chain.nodes(phi)[watched, 1]])
 
     def slack_jacobian(phi: Array) -> Array:
-        return -2.0 * chain.attachment_jacobian(phi)
+        above = (np.arange(len(phi))[None, :] < watched[:, None]) * chain.step * np.cos(phi)[None, :]
+        return np.vstack([-2.0 * chain.attachment_jacobian(phi), above])
 
     def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
-        scale = max(abs(energy_terms(guess, chain, boundary_stiffness, ribbon_stiffness)[0]), 1e-9)
+        scale = max(abs(energy_terms(guess, chain, *stiffness)[0]), 1e-9)
         return minimize(
-            lambda phi: tuple(np.divide(v, scale) for v in energy_terms(phi, chain, boundary_stiffness, ribbon_stiffness)),
+            lambda phi: tuple(np.divide(v, scale) for v in energy_terms(phi, chain, *stiffness)),
             guess,
             jac=True,
             method="SLSQP",
@@ -238,7 +247,7 @@ def solve(
     error = violation(phi)
     if not result.success and error > 1e-6:
         raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
-    energy, _ = energy_terms(phi, chain, boundary_stiffness, ribbon_stiffness)
+    energy, _ = energy_terms(phi, chain, *stiffness)
     return _surface(chain, phi, eps, energy, error, loop, samples)
 
 
