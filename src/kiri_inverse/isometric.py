@@ -11,8 +11,8 @@ query each (:func:`kiri_inverse.extract.geodesics`):
   spacing in the precursor is ``du = sqrt(ds^2 - dh^2)``, ``dh`` the change of the
   half-width; the same from the outermost stations to the sheet's ends on the axis;
 - where both cannot hold, because the geodesics change faster than the boundary allows
-  (``|dh| > ds``, near a steep boundary such as the droplet's round end), the boundary
-  keeps its length and the half-widths are the nearest to the geodesics' in least
+  (``|dh| > ds``; not so on the shipped targets, whose steps reach 0.99999 of the arc
+  at most, at their ends), the boundary keeps its length and the half-widths are the nearest to the geodesics' in least
   squares with ``|dh| <= ds`` (a small convex problem): those ribbons are shorter than
   their geodesics;
 - ``eps_re`` is the ratio of the ends' separations, target over precursor, less one.
