@@ -62,3 +62,13 @@ def test_boundary_loop_of_a_dome(half_ellipsoid):
     assert perimeter(ring) == pytest.approx(ellipse_perimeter(40, 25), rel=2e-3)
     # A closed surface has none; a strip with a hole has two.
     assert boundary_loops(np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]])) == []
+
+
+def test_group_rows_is_exact_even_when_every_hash_collides(monkeypatch):
+    import kiri_inverse.geometry as geometry
+
+    rows = np.array([[1, 2, 3], [4, 5, 6], [1, 2, 3], [7, 8, 9], [4, 5, 6]], dtype=np.uint64)
+    monkeypatch.setattr(geometry, "hash_rows", lambda r: np.zeros(len(r), dtype=np.uint64))
+    first, group = geometry.group_rows(rows)
+    np.testing.assert_array_equal(rows[first[group]], rows)
+    assert len(first) == 3 and group[0] == group[2] and group[1] == group[4] != group[3]

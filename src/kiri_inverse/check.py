@@ -70,7 +70,7 @@ class Surface:
 
     def __init__(self, vertices: Array, faces: npt.NDArray[np.intp], samples: int = 0, seed: int = 0) -> None:
         self.triangles = vertices[faces]
-        self.samples = sample_surface(self.triangles, samples, seed)
+        self.samples = sample_surface(self.triangles, samples, seed) if samples else np.empty((0, 3))
         centroids = self.triangles[:, 0] + self.triangles[:, 1]
         centroids += self.triangles[:, 2]
         centroids /= 3.0

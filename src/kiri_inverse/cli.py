@@ -154,9 +154,6 @@ def build_parser() -> argparse.ArgumentParser:
         "ribbons bend past the allowable strain (default: flag it)",
     )
     parser.add_argument(
-        "--no-clobber", action="store_true", help="refuse to overwrite an existing output file"
-    )
-    parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
     parser.add_argument("--method", choices=["eq4", "isometric"], default="eq4",
@@ -191,10 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     rules.add_argument("--thickness", type=_length, metavar="MM", help="sheet thickness (default: the material's)")
     rules.add_argument("--allowable-strain", type=_length, metavar="F",
                        help="largest bending strain allowed, a fraction (default: the material's)")
-    parser.add_argument(
-        "-q", "--quiet", action="store_true", help="print nothing on success, and no progress"
-    )
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    _add_common(parser)
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     return parser
 
@@ -283,7 +277,7 @@ def _run(args: argparse.Namespace) -> int:
 def _add_common(parser: argparse.ArgumentParser) -> None:
     """The options every command has."""
     parser.add_argument("--no-clobber", action="store_true", help="refuse to overwrite an existing output file")
-    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing on success, and no progress")
     parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
 
 

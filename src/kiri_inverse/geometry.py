@@ -20,6 +20,7 @@ __all__ = [
     "Topology",
     "edge_topology",
     "group_equal",
+    "group_rows",
     "sorted_runs",
     "hash_rows",
     "merge_vertices",
@@ -198,6 +199,24 @@ def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], np
     return order[starts], group
 
 
+def group_rows(rows: npt.NDArray[np.unsignedinteger]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Group the equal rows of an unsigned integer array ``(n, 3)``: ``(first, group)`` as
+    :func:`group_equal` gives them.
+
+    The rows are hashed into one 64-bit key each and grouped by one sort; a hash
+    collision (checked) falls back to sorting the rows themselves.
+    """
+    first, group = group_equal(hash_rows(rows))
+    if np.array_equal(rows[first[group]], rows):
+        return first, group
+    order = np.lexsort(rows.T[::-1])
+    start = np.ones(len(order), dtype=bool)
+    start[1:] = (rows[order[1:]] != rows[order[:-1]]).any(axis=1)
+    group = np.empty(len(order), dtype=np.intp)
+    group[order] = np.cumsum(start) - 1
+    return order[start], group
+
+
 def hash_rows(rows: npt.NDArray[np.unsignedinteger]) -> npt.NDArray[np.uint64]:
     """Mix the three unsigned integer columns of ``rows (n, 3)`` into one 64-bit key per row."""
     key = np.multiply(rows[:, 0], np.uint64(0x9E3779B97F4A7C15), dtype=np.uint64)
@@ -212,9 +231,8 @@ def merge_vertices(
     """Merge the vertices that share a point of a grid of spacing ``tolerance`` times the
     mesh's size; drop unused vertices.
 
-    Each vertex's grid point is hashed into one 64-bit key and equal keys are found by
-    one sort; a hash collision (checked) falls back to sorting the grid points
-    themselves. Returns the merged vertices and the faces re-indexed into them.
+    Equal grid points are found by :func:`group_rows`. Returns the merged vertices and
+    the faces re-indexed into them.
     """
     used = np.zeros(len(vertices), dtype=bool)
     used[faces.ravel()] = True
@@ -224,14 +242,7 @@ def merge_vertices(
     scaled = points - points.min(axis=0)
     scaled /= spacing
     grid = np.rint(scaled, out=scaled).astype(np.uint64)
-    first, group = group_equal(hash_rows(grid))
-    if not np.array_equal(grid[first[group]], grid):  # a collision: sort the points exactly
-        order = np.lexsort(grid.T[::-1])
-        start = np.ones(len(order), dtype=bool)
-        start[1:] = (grid[order[1:]] != grid[order[:-1]]).any(axis=1)
-        first = order[start]
-        group = np.empty(len(order), dtype=np.intp)
-        group[order] = np.cumsum(start) - 1
+    first, group = group_rows(grid)
     remap = np.full(len(vertices), -1, dtype=np.intp)
     remap[index] = group
     return points[first], remap[faces]

@@ -22,8 +22,7 @@ from .geometry import (
     boundary_loops,
     doubled_areas,
     edge_topology,
-    group_equal,
-    hash_rows,
+    group_rows,
     merge_vertices,
 )
 
@@ -208,16 +207,9 @@ def _clean(
 
 def _duplicates(faces: npt.NDArray[np.intp]) -> npt.NDArray[np.bool_]:
     """Which faces repeat an earlier one (the same corners in any order)."""
-    corners = np.sort(faces, axis=1).astype(np.uint64)
-    first, group = group_equal(hash_rows(corners))
-    if np.array_equal(corners[first[group]], corners):
-        duplicate = np.ones(len(faces), dtype=bool)
-        duplicate[first] = False
-        return duplicate
-    # A hash collision: compare the sorted corners exactly.
-    order = np.lexsort(corners.T[::-1])
-    duplicate = np.zeros(len(faces), dtype=bool)
-    duplicate[order[1:]] = (corners[order[1:]] == corners[order[:-1]]).all(axis=1)
+    first, _ = group_rows(np.sort(faces, axis=1).astype(np.uint64))
+    duplicate = np.ones(len(faces), dtype=bool)
+    duplicate[first] = False
     return duplicate
 
 
@@ -237,11 +229,8 @@ def _read_binary_stl(path: Path) -> tuple[npt.NDArray[np.float64], npt.NDArray[n
             corners = np.frombuffer(data, dtype=record, count=count, offset=84)["corners"].reshape(-1, 3)
             # An STL stores each vertex once per face, bit for bit: join those copies first.
             corners = corners + np.float32(0.0)  # -0.0 becomes 0.0, so that the bits agree
-            bits = corners.view(np.uint32)
-            first, group = group_equal(hash_rows(bits))
-            if np.array_equal(bits[first[group]], bits):
-                return corners[first].astype(float), group.reshape(-1, 3)
-            return corners.astype(float), np.arange(3 * count).reshape(-1, 3)
+            first, group = group_rows(corners.view(np.uint32))
+            return corners[first].astype(float), group.reshape(-1, 3)
     if data.lstrip()[:5].lower() == b"solid":
         return None  # ASCII: trimesh reads it
     if len(data) >= 84:

@@ -91,8 +91,7 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     """Resample the upper half of a mirror-symmetric boundary into a chain."""
     centre_y = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
     loop = boundary - [0.0, centre_y]
-    upper = upper_half(loop).copy()  # from the left end to the right, over the top
-    upper[0, 1] = upper[-1, 1] = 0.0
+    upper = upper_half(loop)  # from the left end on the axis to the right, over the top
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
     s = np.linspace(0.0, arc[-1], segments + 1)
     flat = np.column_stack([np.interp(s, arc, upper[:, 0]), np.interp(s, arc, upper[:, 1])])
