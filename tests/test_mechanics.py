@@ -9,11 +9,12 @@ from scipy.optimize import approx_fprime
 from kiri_inverse.forward import forward
 from kiri_inverse.forward_design import forward_design, precursor_outline
 from kiri_inverse.material import material
-from kiri_inverse.mechanics import _chain, _ribbon_energy, energy_terms, force_curve, solve
+from kiri_inverse.mechanics import _chain, _ribbon_energy, energy_terms, force_curve, lateral_stiffness, solve
 from kiri_inverse.pattern import make_pattern
 
 PET = material()
 STIFF = (3500 * 0.127 * 1.5**3 / 12, 3500 * 1.5 * 0.127**3 / 12)  # EI_b, EI_r (N mm^2)
+LATERAL = lateral_stiffness(PET, 1.5)  # pi sqrt(E I_z G J) of the boundary ribbon
 
 
 @pytest.fixture(scope="module")
@@ -30,9 +31,33 @@ def test_gradient_matches_finite_differences(circle):
     chain = centred_chain(circle)
     rng = np.random.default_rng(1)
     phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
-    analytic = energy_terms(phi, chain, *STIFF)[1]
-    numeric = approx_fprime(phi, lambda p: energy_terms(p, chain, *STIFF)[0], 1e-7)
-    assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+    for lateral in (np.inf, LATERAL):  # elastic at any moment; capped (some joints past it here)
+        analytic = energy_terms(phi, chain, *STIFF, lateral)[1]
+        numeric = approx_fprime(phi, lambda p: energy_terms(p, chain, *STIFF, lateral)[0], 1e-7)
+        assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+    turn = np.abs(np.diff(phi) - np.diff(chain.phi0))
+    assert np.any(STIFF[0] * turn / chain.step > LATERAL / chain.unbraced[1:-1])
+
+
+def test_boundary_energy_is_the_rods_and_capped_at_the_lateral_torsional_moment():
+    from kiri_inverse.mechanics import _joint_energy
+
+    # A joint of a rod of stiffness EI turned by a over a step l stores EI a^2 / (2 l).
+    energy, moment = _joint_energy(np.array([0.01, -0.01]), 125.0, 0.5, np.full(2, np.inf))
+    np.testing.assert_allclose(energy, 125.0 * 1e-4 / 1.0)
+    np.testing.assert_allclose(moment, [2.5, -2.5])
+    # Capped at M: elastic while small against it, then held at M (energy M per radian).
+    energy, moment = _joint_energy(np.array([1e-5, 0.5, 0.51]), 125.0, 0.5, np.full(3, 1.0))
+    np.testing.assert_allclose(moment, [2.5e-3, 1.0, 1.0], rtol=1e-5)
+    assert energy[0] == pytest.approx(125.0 * 1e-10 / 1.0, rel=1e-6)
+    assert energy[2] - energy[1] == pytest.approx(0.01, rel=1e-6)
+    # Lateral-torsional buckling of a strip (Timoshenko): pi / L sqrt(E b t^3 / 12 * G b t^3 / 3 (1 - 0.63 t / b)).
+    e, g, b, t = 3500.0, 3500.0 / 2.76, 1.5, 0.127
+    assert LATERAL == pytest.approx(np.pi * np.sqrt(e * b * t**3 / 12 * g * b * t**3 / 3 * (1 - 0.63 * t / b)))
+    # Unbraced lengths: between neighbouring ribbons, and from each end to its first ribbon.
+    chain = centred_chain(make_pattern(precursor_outline("rectangle:60x60"), 1.5, 1.5), segments=160)
+    assert chain.unbraced[0] == pytest.approx(30.0 + (chain.stations.min() + 30.0), abs=1.0)  # up the end edge, to the first ribbon
+    assert chain.unbraced[80] == pytest.approx(60.0 / len(chain.stations), rel=0.2)  # mid-top: the pitch
 
 
 def test_ribbon_energy_derivative_is_the_end_force():
@@ -67,10 +92,10 @@ def test_circle_turns_into_an_oval_along_x_unlike_the_affine_ellipse(circle):
     width, height = np.ptp(solution.boundary, axis=0)
     assert width == pytest.approx(78.0) and height < 60.0 and width / height > 1.5
     affine = forward(circle.boundary, circle.stations, 0.3)
-    # Ring bending gives ribbons their own k: the middle ones buckle most.
-    assert np.ptp(solution.predicted.moduli) > 0.1
-    assert solution.predicted.moduli[len(solution.predicted.moduli) // 2] == pytest.approx(solution.predicted.moduli.max(), abs=0.02)
-    assert abs(height - 60 * affine.r) > 0.5  # not the affine ellipse
+    assert height - 60 * affine.r > 5.0  # not the affine ellipse: fuller across (46 mm against 38.7)
+    # Nor any ellipse: the ring turns at the tabs, where no ribbon braces it.
+    radius = np.hypot(solution.boundary[:, 0] / (width / 2), solution.boundary[:, 1] / (height / 2))
+    assert radius.min() < 0.9
 
 
 def test_force_grows_with_strain_for_the_circle(circle):
@@ -85,7 +110,7 @@ def test_forward_command_runs_the_mechanics_model():
     assert result.curvature.centre_gaussian > 0
     assert result.curvature.gauss_bonnet == pytest.approx(2 * np.pi, rel=0.01)
     k = result.report()["ribbon_k"]
-    assert max(k) - min(k) > 0.1
+    assert len(set(np.round(k, 6))) > len(k) // 2  # each ribbon its own k
 
 
 def test_isometric_design_keeps_the_boundary_and_ribbon_lengths():
@@ -160,3 +185,46 @@ def test_isometric_half_widths_keep_the_boundary_length_where_geodesics_change_t
     below = np.tril(np.ones((4, 5)))
     other = lsq_linear(np.vstack([below, 1e6 * np.ones(5)]), np.r_[wanted, 0.0], bounds=(-ds, ds)).x
     np.testing.assert_allclose(below @ steps, below @ other, atol=1e-5)
+
+
+def top_and_end_edges(pattern, solution):
+    """The deformed upper half's top edge (between the outer ribbons) and its left end edge
+    (from the tab to the corner, where the flat chain turns most)."""
+    chain = centred_chain(pattern, segments=len(solution.phi))
+    upper = solution.boundary[: len(solution.phi) + 1]
+    corner = int(np.argmax(np.abs(np.diff(chain.phi0)[: len(solution.phi) // 2]))) + 1
+    return upper[chain.node.min(): chain.node.max() + 2], upper[: corner + 1]
+
+
+def off_chord(points):
+    chord = points[-1] - points[0]
+    return np.abs(chord[0] * (points[:, 1] - points[0, 1]) - chord[1] * (points[:, 0] - points[0, 0])).max() / np.hypot(*chord)
+
+
+def test_square_folds_its_end_edges_and_keeps_its_top_edge_nearly_straight():
+    pattern = make_pattern(precursor_outline("rectangle:60x60"), 1.5, 1.5)
+    solution = solve(pattern.boundary, pattern.stations, 0.65, PET, 1.5, 1.5)
+    top, end = top_and_end_edges(pattern, solution)
+    # Each half of an end edge turns as a whole about the tab and the corner (the strip
+    # twists there, past its lateral-torsional moment): a straight link, at the angle
+    # that lets a straight top edge of 60 mm span 1.65 x 60: cos = (99 - 60) / 60.
+    assert off_chord(end) < 0.05
+    angle = np.arctan2(end[-1, 1] - end[0, 1], end[-1, 0] - end[0, 0])
+    assert np.cos(angle) == pytest.approx(0.65, abs=0.02)
+    # The top edge bows outwards only by the ribbons' push against its in-plane stiffness:
+    # 1.6 mm over the 55 mm between the outer ribbons (the elastic ring: 5.5 mm, inwards).
+    assert off_chord(top) < 0.03 * np.ptp(top[:, 0])
+    k = solution.predicted.moduli
+    assert np.ptp(k) < 0.15 * np.mean(k)
+
+
+def test_biconcave_sheet_buckles_from_its_end_ribbons_inwards():
+    pattern = make_pattern(precursor_outline("biconcave:40x100:60"), 0.75, 0.75)
+    half = len(pattern.stations) // 2
+    at_half = solve(pattern.boundary, pattern.stations, 0.5, PET, 0.75, 0.75).predicted.moduli
+    # End ribbons buckled, the buckling fading towards the centre, whose ribbons are taut.
+    assert at_half[0] > 0.1 and at_half[half] < 1e-3
+    assert np.all(np.diff(at_half[: half + 1]) < 1e-9)
+    # By 0.8 the sequence has reached the centre; the end ribbons stay the most buckled.
+    later = solve(pattern.boundary, pattern.stations, 0.8, PET, 0.75, 0.75).predicted.moduli
+    assert later[half] > 0.1 and later[0] > later[half]

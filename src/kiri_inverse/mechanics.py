@@ -8,8 +8,17 @@ the axis to its right end on the axis, described by the segment directions ``phi
 Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stiffness
 (width ``b``) and ``EI_r = E w t^3 / 12`` a discrete ribbon's (width ``w``):
 
-- the boundary bends: ``2 sum EI_b (dphi - dphi0)^2 / l`` over the joints of both halves
-  (``dphi0`` the flat precursor's turning), the ends included by symmetry;
+- the boundary bends: ``EI_b dtheta^2 / (2 l)`` at each joint of each half, ``dtheta`` the
+  change of the joint's turning from the flat precursor's, the two ends (where the halves
+  meet, turning by twice the end segment's change) included. A strip ``b`` many times its
+  thickness (1.5 mm of PET 127 um: 12 times) carries an in-plane moment only up to its lateral-torsional
+  buckling moment ``M_cr = (pi / L_u) sqrt(E I_z G J)`` (``I_z = b t^3 / 12``,
+  ``J = b t^3 / 3 (1 - 0.63 t / b)``, ``G = E / (2 (1 + nu))``): past it the strip twists
+  out of its plane instead of bending in it, and turns further at that moment. ``L_u`` is
+  the strip's unbraced length at the joint: the arc between the discrete ribbons holding
+  it on either side (on the end edges, where no ribbon holds it, from the end to the first
+  ribbon). So each joint's moment is ``M_cr tanh(EI_b dtheta / (l M_cr))``: elastic while
+  small against ``M_cr``, then held at ``M_cr`` (its energy smooth and convex);
 - each discrete ribbon, attached to the boundary at the material point where it was
   cut, with flat length ``L`` and chord ``c = 2 y`` (its two ends mirror each other), is
   the pinned elastica of chord ratio ``c / L``: ``U = 8 EI_r K (E - (1 - k^2) K) / L``, whose
@@ -38,9 +47,12 @@ from .forward import Predicted, close_ends, place_ribbons
 from .geometry import chords, upper_half
 from .material import Material
 
-__all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "solve"]
+__all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "lateral_stiffness", "solve"]
 
 Array = npt.NDArray[np.float64]
+
+#: A ribbon whose k is below this counts as taut (flat): its chord is within 5e-7 of its length.
+TAUT_K = 1e-3
 
 def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
     """Energy of each ribbon and its derivative with respect to its chord.
@@ -70,6 +82,7 @@ class _Chain:
     weight: Array  # (q,) position along that segment
     lengths: Array  # (q,) flat length of each ribbon
     stations: Array  # (q,) their x in the precursor
+    unbraced: Array  # (N + 1,) the boundary's unbraced length at each joint (0 and N: the ends)
 
     def nodes(self, phi: Array) -> Array:
         steps = self.step * np.column_stack([np.cos(phi), np.sin(phi)])
@@ -105,28 +118,54 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
         hits = np.flatnonzero(((flat[:-1, 0] - x) * (flat[1:, 0] - x) <= 0) & (dx != 0))
         j = hits[np.argmax(flat[hits, 1])]
         node[i], weight[i] = j, (x - flat[j, 0]) / dx[j]
+    # The arc between the ribbons holding the boundary on either side of each joint.
+    held = np.concatenate([[0.0], np.sort(node + weight), [segments]])
+    around = np.clip(np.searchsorted(held, np.arange(segments + 1), side="right"), 1, len(held) - 1)
+    unbraced = np.maximum(held[around] - held[around - 1], 1.0) * s[1]
     return _Chain(flat=flat - flat[0], step=float(s[1]), phi0=phi0, node=node, weight=weight,
-                  lengths=high - low, stations=np.asarray(stations, dtype=float))
+                  lengths=high - low, stations=np.asarray(stations, dtype=float), unbraced=unbraced)
+
+
+def _joint_energy(turn: Array, stiffness: float, step: float, cap: Array) -> tuple[Array, Array]:
+    """Energy of joints turned by ``turn`` from their flat turning, and its derivative.
+
+    The moment ``M_c tanh(EI turn / (step M_c))``: elastic (``EI turn / step``) while small
+    against the cap ``M_c``, tending to ``M_c`` past it, where the strip twists out of its
+    plane rather than bend further in it; the energy ``(M_c^2 step / EI) log cosh(...)``
+    is smooth and convex. An infinite cap leaves the joint elastic.
+    """
+    elastic = stiffness * turn / step
+    finite = np.isfinite(cap)
+    capped = np.where(finite, cap, 1.0)
+    x = np.where(finite, elastic / capped, 0.0)
+    moment = np.where(finite, capped * np.tanh(x), elastic)
+    # log cosh x = logaddexp(x, -x) - log 2, without overflow
+    energy = np.where(finite, capped**2 * step / stiffness * (np.logaddexp(x, -x) - np.log(2.0)), 0.5 * elastic * turn)
+    return energy, moment
 
 
 def energy_terms(
-    phi: Array, chain: _Chain, boundary_stiffness: float, ribbon_stiffness: float
+    phi: Array, chain: _Chain, boundary_stiffness: float, ribbon_stiffness: float, lateral: float = np.inf
 ) -> tuple[float, Array]:
-    """Total energy of a chain state and its gradient (analytic)."""
+    """Total energy of a chain state and its gradient (analytic).
+
+    ``lateral`` is ``pi sqrt(E I_z G J)`` of the boundary ribbon (N mm^2): a joint's moment
+    is capped at ``lateral / L_u``; ``inf`` keeps the boundary elastic at any moment.
+    """
+    cap = lateral / chain.unbraced
     turn = np.diff(phi) - np.diff(chain.phi0)
-    end = np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
-    # Both halves bend alike; at each end the two halves meet, turning by twice the angle.
-    bending = 2.0 * boundary_stiffness / chain.step * (turn @ turn) + boundary_stiffness / chain.step * 4.0 * (end @ end)
+    inner, inner_moment = _joint_energy(turn, boundary_stiffness, chain.step, cap[1:-1])
+    # At each end the two halves meet, turning by twice the end segment's change.
+    end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
+    ends, end_moment = _joint_energy(end, boundary_stiffness, chain.step, cap[[0, -1]])
     grad = np.zeros_like(phi)
-    g = 4.0 * boundary_stiffness / chain.step * turn
-    grad[1:] += g
-    grad[:-1] -= g
-    grad[0] += 8.0 * boundary_stiffness / chain.step * end[0]
-    grad[-1] += 8.0 * boundary_stiffness / chain.step * end[1]
+    grad[1:] += 2.0 * inner_moment  # both halves
+    grad[:-1] -= 2.0 * inner_moment
+    grad[[0, -1]] += 2.0 * end_moment
     chord = 2.0 * chain.attachment_y(phi)
     energy, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness)
     grad += 2.0 * d_chord @ chain.attachment_jacobian(phi)
-    return float(bending + energy.sum()), grad
+    return float(2.0 * inner.sum() + ends.sum() + energy.sum()), grad
 
 
 @dataclass(frozen=True)
@@ -194,7 +233,7 @@ def solve(
     t = sheet.thickness
     boundary_stiffness = young * t * boundary_width**3 / 12.0
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
-    stiffness = (boundary_stiffness, ribbon_stiffness)
+    stiffness = (boundary_stiffness, ribbon_stiffness, lateral_stiffness(sheet, boundary_width))
     # The affine model's boundary (as long as the chain), cut again into the chain's equal
     # segments: the default start, and the fallback when a given start does not converge.
     r = max(1e-3, _affine_r(chain, target))
@@ -240,14 +279,28 @@ def solve(
         return float(max(np.abs(stretch(phi)).max(), max(0.0, -slack(phi).min())))
 
     result = run(affine_start if start is None else start)
-    if start is not None and not result.success and violation(result.x) > 1e-6:
-        result = run(affine_start)
+    if start is not None and not result.success:
+        # Not converged from the given start: try the affine one, keep the better outcome
+        # (converged first, then the lower energy).
+        other = run(affine_start)
+        result = min((result, other), key=lambda r: (not r.success, violation(r.x) > 1e-6,
+                                                     energy_terms(r.x, chain, *stiffness)[0]))
     phi = result.x
     error = violation(phi)
     if not result.success and error > 1e-6:
         raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
     energy, _ = energy_terms(phi, chain, *stiffness)
     return _surface(chain, phi, eps, energy, error, loop, samples)
+
+
+def lateral_stiffness(sheet: Material, width: float) -> float:
+    """``pi sqrt(E I_z G J)`` of a strip ``width`` wide (N mm^2): over its unbraced length
+    ``L_u``, its lateral-torsional buckling moment (the largest in-plane moment it carries)."""
+    young = sheet.young_modulus * 1e3
+    t = sheet.thickness
+    shear = young / (2.0 * (1.0 + sheet.poisson_ratio))
+    torsion = width * t**3 / 3.0 * max(1.0 - 0.63 * t / width, 0.0)
+    return float(np.pi * np.sqrt(young * width * t**3 / 12.0 * shear * torsion))
 
 
 def _affine_r(chain: _Chain, target: float) -> float:
@@ -287,11 +340,13 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
 @dataclass(frozen=True)
 class ForceCurve:
     """Reaction force against strain: the derivative of the minimum energy with respect to
-    the ends' separation (N), by central differences over the strains."""
+    the ends' separation (N), by central differences over the strains; and how many
+    ribbons are still taut (flat) at each strain, which shows the order they buckle in."""
 
     strain: Array
     energy: Array
     force: Array
+    taut: npt.NDArray[np.intp]
 
 
 def force_curve(
@@ -306,11 +361,12 @@ def force_curve(
     """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
     strains = np.asarray(strains, dtype=float)
     span = float(np.ptp(np.asarray(boundary)[:, 0]))
-    energies, start = [], None
+    energies, taut, start = [], [], None
     for eps in strains:
         solution = solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start)
         energies.append(solution.energy)
+        taut.append(int(np.count_nonzero(solution.predicted.moduli < TAUT_K)))
         start = solution.phi
     energy = np.array(energies)
     force = np.gradient(energy, strains * span) if len(strains) > 1 else np.zeros(1)
-    return ForceCurve(strain=strains, energy=energy, force=force)
+    return ForceCurve(strain=strains, energy=energy, force=force, taut=np.array(taut))
