@@ -5,8 +5,9 @@
 Writes outputs/force-strain.csv and outputs/force-strain.png (PET 127 um; ribbons and
 boundary ribbon 1.5 mm, 0.75 mm for the biconcave sheet as in the paper): the reaction
 force between the clamps against the strain, the derivative of the minimum energy with
-respect to the ends' separation, and how many ribbons are still taut. Prints, for each
-precursor, the strains between which its last taut ribbon buckles.
+respect to the ends' separation, how many ribbons are still taut and the upper edge's
+sag. Prints, for each precursor, the strains between which its last taut ribbon buckles
+and, for one whose concave edges turn straight, the critical strain where they do.
 """
 
 from __future__ import annotations
@@ -18,12 +19,12 @@ import numpy as np
 
 from kiri_inverse.forward_design import precursor_outline
 from kiri_inverse.material import material
-from kiri_inverse.mechanics import force_curve
+from kiri_inverse.mechanics import critical_strain, force_curve
 from kiri_inverse.pattern import make_pattern
 
 #: Precursor: (largest strain, ribbon and boundary ribbon width in mm; the paper's biconcave
 #: sample has 0.75 mm ribbons).
-PRECURSORS = {"circle:60": (0.45, 1.5), "rectangle:60x60": (0.65, 1.5), "biconcave:40x100:60": (1.5, 0.75)}
+PRECURSORS = {"circle:60": (0.45, 1.5), "rectangle:60x60": (0.65, 1.5), "biconcave:40x60:22": (1.7, 0.75)}
 
 
 def main(folder: Path) -> None:
@@ -39,12 +40,17 @@ def main(folder: Path) -> None:
         strains = np.linspace(0.02, top, 30)
         curve = force_curve(pattern.boundary, pattern.stations, strains, material(), width, width)
         axes.plot(curve.strain, curve.force, "o-", ms=3, label=f"{name} ({width:g} mm ribbons)")
-        rows += [[name, width, f"{e:.4f}", f"{u:.6g}", f"{f:.6g}", n]
-                 for e, u, f, n in zip(curve.strain, curve.energy, curve.force, curve.taut)]
+        rows += [[name, width, f"{e:.4f}", f"{u:.6g}", f"{f:.6g}", n, f"{g:.4f}"]
+                 for e, u, f, n, g in zip(curve.strain, curve.energy, curve.force, curve.taut, curve.sag)]
         last = np.flatnonzero(curve.taut > 0)
         if len(last) and last[-1] + 1 < len(strains):
             print(f"{name}: {len(pattern.stations)} ribbons, {curve.taut[0]} taut at {strains[0]:.3f}; "
                   f"the last taut one buckles between {strains[last[-1]]:.3f} and {strains[last[-1] + 1]:.3f}")
+        straight = np.flatnonzero((curve.sag[:-1] < 0) & (curve.sag[1:] >= 0))
+        if curve.sag[0] < -0.5 and len(straight):
+            bracket = (strains[straight[0]], strains[straight[0] + 1])
+            found = critical_strain(pattern.boundary, pattern.stations, bracket, material(), width, width, 160)
+            print(f"{name}: its concave edges turn straight at a critical strain of {found:.3f}")
     axes.set_xlabel("strain")
     axes.set_ylabel("reaction force (N)")
     axes.set_title("mechanics model: force against strain (PET 127 um)")
@@ -54,7 +60,7 @@ def main(folder: Path) -> None:
     figure.savefig(folder / "force-strain.png")
     with open(folder / "force-strain.csv", "w", newline="", encoding="utf-8") as handle:
         out = csv.writer(handle)
-        out.writerow(["precursor", "width_mm", "strain", "energy_Nmm", "force_N", "taut_ribbons"])
+        out.writerow(["precursor", "width_mm", "strain", "energy_Nmm", "force_N", "taut_ribbons", "sag_mm"])
         out.writerows(rows)
 
 

@@ -6,10 +6,19 @@ import numpy as np
 import pytest
 from scipy.optimize import approx_fprime
 
+from kiri_inverse.errors import InfeasibleError
 from kiri_inverse.forward import forward
 from kiri_inverse.forward_design import forward_design, precursor_outline
 from kiri_inverse.material import material
-from kiri_inverse.mechanics import _chain, _ribbon_energy, energy_terms, force_curve, lateral_stiffness, solve
+from kiri_inverse.mechanics import (
+    _chain,
+    _ribbon_energy,
+    critical_strain,
+    energy_terms,
+    force_curve,
+    lateral_stiffness,
+    solve,
+)
 from kiri_inverse.pattern import make_pattern
 
 PET = material()
@@ -228,3 +237,22 @@ def test_biconcave_sheet_buckles_from_its_end_ribbons_inwards():
     # By 0.8 the sequence has reached the centre; the end ribbons stay the most buckled.
     later = solve(pattern.boundary, pattern.stations, 0.8, PET, 0.75, 0.75).predicted.moduli
     assert later[half] > 0.1 and later[0] > later[half]
+
+
+def test_paper_like_biconcave_sheet_turns_its_edges_straight_at_a_critical_strain():
+    # 40 x 60 mm, arcs of 22 mm dipping 12.8 mm, ribbons and boundary 0.75 mm: the concave
+    # edges straighten while the centre ribbons stay taut, then every ribbon buckles.
+    pattern = make_pattern(precursor_outline("biconcave:40x60:22"), 0.75, 0.75)
+    found = critical_strain(pattern.boundary, pattern.stations, (1.3, 1.6), PET, 0.75, 0.75, segments=80)
+    # The paper's ~1.42; this model 1.469 with 80 segments, 1.488 with 120, 1.494 with 160,
+    # before the strain limit 1.755 where the whole boundary would be straight.
+    assert found == pytest.approx(1.42, abs=0.08)
+    half = len(pattern.stations) // 2
+    below = solve(pattern.boundary, pattern.stations, found - 0.05, PET, 0.75, 0.75, segments=80)
+    above = solve(pattern.boundary, pattern.stations, found + 0.1, PET, 0.75, 0.75, segments=80)
+    assert below.sag < 0.0 <= above.sag
+    k = below.predicted.moduli
+    assert k[half] < 1e-3 and k[0] > 0.5 and np.all(np.diff(k[: half + 1]) < 1e-9)  # ends in, centre taut
+    assert above.taut == 0  # the centre ribbon is the last to buckle, just past the critical strain
+    with pytest.raises(InfeasibleError):
+        critical_strain(pattern.boundary, pattern.stations, (0.5, 0.8), PET, 0.75, 0.75, segments=80)

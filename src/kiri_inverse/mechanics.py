@@ -35,6 +35,7 @@ stations) and the surface is built as there.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -47,7 +48,7 @@ from .forward import Predicted, close_ends, place_ribbons
 from .geometry import chords, upper_half
 from .material import Material
 
-__all__ = ["ForceCurve", "Mechanics", "energy_terms", "force_curve", "lateral_stiffness", "solve"]
+__all__ = ["ForceCurve", "Mechanics", "critical_strain", "energy_terms", "force_curve", "lateral_stiffness", "solve"]
 
 Array = npt.NDArray[np.float64]
 
@@ -185,6 +186,10 @@ class Mechanics:
         The largest violation of the constraints at the solution (mm).
     phi : (N,) float
         The boundary chain's directions.
+    sag : float
+        How far the upper boundary's middle (x = 0) lies off the straight line through the
+        outer ribbons' attachments (mm): negative where the edge between them is concave
+        (bows towards the axis), 0 where it is straight.
     """
 
     predicted: Predicted
@@ -192,6 +197,12 @@ class Mechanics:
     energy: float
     constraint_error: float
     phi: Array
+    sag: float
+
+    @property
+    def taut(self) -> int:
+        """How many ribbons are taut (flat): k below :data:`TAUT_K`."""
+        return int(np.count_nonzero(self.predicted.moduli < TAUT_K))
 
 
 def solve(
@@ -334,19 +345,38 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
         tilts=np.arccos(cos_tilt), backbone=backbone, ribbons=rows, k=float(np.mean(k)),
         r=float(np.mean(ratio)), eps=float(eps), moduli=k,
     )
-    return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi)
+    outer = [(1 - chain.weight[i]) * nodes[chain.node[i]] + chain.weight[i] * nodes[chain.node[i] + 1]
+             for i in (np.argmin(u), np.argmax(u))]
+    x, y = nodes[:, 0], nodes[:, 1]
+    cross = np.flatnonzero((x[:-1] <= 0.0) & (x[1:] > 0.0))  # where the upper boundary passes x = 0
+    j = cross[np.argmax(y[cross])]
+    middle = y[j] + (y[j + 1] - y[j]) * (0.0 - x[j]) / (x[j + 1] - x[j])
+    sag = middle - np.interp(0.0, [outer[0][0], outer[1][0]], [outer[0][1], outer[1][1]])
+    return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi,
+                     sag=float(sag))
 
 
 @dataclass(frozen=True)
 class ForceCurve:
     """Reaction force against strain: the derivative of the minimum energy with respect to
-    the ends' separation (N), by central differences over the strains; and how many
-    ribbons are still taut (flat) at each strain, which shows the order they buckle in."""
+    the ends' separation (N), by central differences over the strains; how many ribbons
+    are still taut (flat) at each strain, which shows the order they buckle in; and the
+    upper edge's sag (:attr:`Mechanics.sag`, mm)."""
 
     strain: Array
     energy: Array
     force: Array
     taut: npt.NDArray[np.intp]
+    sag: Array
+
+
+def _follow(boundary: Array, stations: Array, strains: Array, sheet: Material, ribbon_width: float,
+            boundary_width: float, segments: int, start: Array | None = None) -> Iterator[Mechanics]:
+    """Solve along ``strains`` (ascending), each from the last solution."""
+    for eps in strains:
+        solution = solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start)
+        start = solution.phi
+        yield solution
 
 
 def force_curve(
@@ -361,12 +391,40 @@ def force_curve(
     """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
     strains = np.asarray(strains, dtype=float)
     span = float(np.ptp(np.asarray(boundary)[:, 0]))
-    energies, taut, start = [], [], None
-    for eps in strains:
-        solution = solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start)
-        energies.append(solution.energy)
-        taut.append(int(np.count_nonzero(solution.predicted.moduli < TAUT_K)))
-        start = solution.phi
-    energy = np.array(energies)
+    solutions = list(_follow(boundary, stations, strains, sheet, ribbon_width, boundary_width, segments))
+    energy = np.array([solution.energy for solution in solutions])
     force = np.gradient(energy, strains * span) if len(strains) > 1 else np.zeros(1)
-    return ForceCurve(strain=strains, energy=energy, force=force, taut=np.array(taut))
+    return ForceCurve(strain=strains, energy=energy, force=force, taut=np.array([m.taut for m in solutions]),
+                      sag=np.array([m.sag for m in solutions]))
+
+
+def critical_strain(
+    boundary: Array,
+    stations: Array,
+    bracket: tuple[float, float],
+    sheet: Material,
+    ribbon_width: float,
+    boundary_width: float,
+    segments: int = 120,
+    tolerance: float = 2e-3,
+) -> float:
+    """The strain past which a concave upper edge is straight: where its sag reaches 0.
+
+    Bisects ``bracket`` (strains at which the edge is still concave and no longer is) to
+    ``tolerance``, each strain solved from the affine start.
+
+    Raises
+    ------
+    InfeasibleError
+        When ``bracket`` does not bracket the sag's change of sign.
+    """
+    def sag(eps: float) -> float:
+        return solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments).sag
+
+    low, high = bracket
+    if not (sag(low) < 0.0 <= sag(high)):
+        raise InfeasibleError(f"the upper edge does not turn straight between strains {low:.4g} and {high:.4g}")
+    while high - low > tolerance:
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if sag(middle) >= 0.0 else (middle, high)
+    return 0.5 * (low + high)
