@@ -72,3 +72,16 @@ def test_group_rows_is_exact_even_when_every_hash_collides(monkeypatch):
     first, group = geometry.group_rows(rows)
     np.testing.assert_array_equal(rows[first[group]], rows)
     assert len(first) == 3 and group[0] == group[2] and group[1] == group[4] != group[3]
+
+
+def test_group_rows_regroups_only_the_rows_a_collision_touched(monkeypatch):
+    import kiri_inverse.geometry as geometry
+
+    rows = np.array([[1, 2, 3], [4, 5, 6], [1, 2, 3], [7, 8, 9], [4, 5, 6], [7, 8, 9], [0, 0, 1]], dtype=np.uint64)
+    # [4, 5, 6] and [0, 0, 1] share a key; the others have keys of their own.
+    keys = {(1, 2, 3): 1 << 60, (4, 5, 6): 2 << 60, (7, 8, 9): 3 << 60, (0, 0, 1): 2 << 60}
+    monkeypatch.setattr(geometry, "hash_rows", lambda r: np.array([keys[tuple(x)] for x in r.tolist()], dtype=np.uint64))
+    first, group = geometry.group_rows(rows)
+    np.testing.assert_array_equal(rows[first[group]], rows)
+    assert len(first) == 4 == len(set(group.tolist())) and sorted(set(group.tolist())) == [0, 1, 2, 3]
+    assert group[1] == group[4] != group[6] and group[0] == group[2] and group[3] == group[5]

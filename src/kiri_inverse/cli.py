@@ -422,6 +422,25 @@ def _run_sweep(args: argparse.Namespace) -> int:
 _COMMANDS = {"forward": (build_forward_parser, _run_forward), "sweep": (build_sweep_parser, _run_sweep)}
 
 
+def _keep_freed_memory() -> None:
+    """Ask glibc to serve large arrays from its heap and keep what is freed for reuse.
+
+    By default every array over 32 MB is mapped from the system and unmapped when freed,
+    so the next one is faulted in page by page again: a 10^6-face target spends ~0.1 s of
+    its load on that. Only for the command's own process (not for a notebook importing the
+    package), and only where glibc is the C library.
+    """
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt  # the C library the interpreter runs on
+    except (OSError, AttributeError):
+        return
+    mmap_threshold, trim_threshold = -3, -1  # M_MMAP_THRESHOLD, M_TRIM_THRESHOLD
+    mallopt(mmap_threshold, 1 << 30)
+    mallopt(trim_threshold, 1 << 30)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -436,6 +455,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(stop.code or 0)
     from .errors import EXIT_CODES, KiriError
 
+    _keep_freed_memory()
     try:
         return run(args)
     except KiriError as error:

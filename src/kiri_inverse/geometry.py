@@ -201,27 +201,35 @@ def group_equal(keys: npt.NDArray[np.integer]) -> tuple[npt.NDArray[np.intp], np
 
 def group_rows(rows: npt.NDArray[np.unsignedinteger]) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
     """Group the equal rows of an unsigned integer array ``(n, 3)``: ``(first, group)`` as
-    :func:`group_equal` gives them.
+    :func:`group_equal` gives them (the groups in no particular order).
 
-    The rows are hashed into one 64-bit key each and grouped by one sort; a hash
-    collision (checked) falls back to sorting the rows themselves.
+    The rows are hashed into one key each, short enough to be sorted with its index
+    packed in (:func:`sorted_runs`); the rows of a group whose key two different rows
+    share (checked) are grouped again exactly, by sorting those rows themselves.
     """
-    first, group = group_equal(hash_rows(rows))
-    if np.array_equal(rows[first[group]], rows):
+    index_bits = max(int(len(rows) - 1).bit_length(), 1)
+    first, group = group_equal(hash_rows(rows) >> np.uint64(min(index_bits + 1, 63)))
+    wrong = (rows[first[group]] != rows).any(axis=1)
+    if not wrong.any():
         return first, group
-    order = np.lexsort(rows.T[::-1])
+    collided = np.zeros(len(first), dtype=bool)
+    collided[group[wrong]] = True
+    again = np.flatnonzero(collided[group])  # the rows of every group a collision touched
+    order = np.lexsort(rows[again].T[::-1])
     start = np.ones(len(order), dtype=bool)
-    start[1:] = (rows[order[1:]] != rows[order[:-1]]).any(axis=1)
-    group = np.empty(len(order), dtype=np.intp)
-    group[order] = np.cumsum(start) - 1
-    return order[start], group
+    start[1:] = (rows[again[order[1:]]] != rows[again[order[:-1]]]).any(axis=1)
+    kept = np.cumsum(~collided) - 1
+    group = kept[group]
+    group[again[order]] = int(np.count_nonzero(~collided)) + np.cumsum(start) - 1
+    return np.concatenate([first[~collided], again[order[start]]]), group
 
 
 def hash_rows(rows: npt.NDArray[np.unsignedinteger]) -> npt.NDArray[np.uint64]:
-    """Mix the three unsigned integer columns of ``rows (n, 3)`` into one 64-bit key per row."""
+    """Mix the three unsigned integer columns of ``rows (n, 3)`` into one 64-bit key per row;
+    every bit of a row reaches the key's high bits (products by odd constants)."""
     key = np.multiply(rows[:, 0], np.uint64(0x9E3779B97F4A7C15), dtype=np.uint64)
     key += np.multiply(rows[:, 1], np.uint64(0xC2B2AE3D27D4EB4F), dtype=np.uint64)
-    key += rows[:, 2]
+    key += np.multiply(rows[:, 2], np.uint64(0x165667B19E3779F9), dtype=np.uint64)
     return key
 
 
