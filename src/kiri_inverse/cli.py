@@ -422,16 +422,22 @@ def _run_sweep(args: argparse.Namespace) -> int:
 _COMMANDS = {"forward": (build_forward_parser, _run_forward), "sweep": (build_sweep_parser, _run_sweep)}
 
 
-def _keep_freed_memory() -> None:
-    """Ask glibc to serve large arrays from its heap and keep what is freed for reuse.
+def _tune_memory() -> None:
+    """Two settings for the command's own process (not for a notebook importing the
+    package), which a 10^6-face target spends ~0.5 s on otherwise, measured here:
 
-    By default every array over 32 MB is mapped from the system and unmapped when freed,
-    so the next one is faulted in page by page again: a 10^6-face target spends ~0.1 s of
-    its load on that. Only for the command's own process (not for a notebook importing the
-    package), and only where glibc is the C library.
+    - glibc maps every array over 32 MB from the system and unmaps it when freed, so the
+      next is faulted in page by page again: ask it (``mallopt``, where glibc is the C
+      library) to serve them from its heap and keep what is freed for reuse;
+    - numpy asks for transparent huge pages for large arrays, and where the kernel then
+      compacts memory on each fault (``defrag`` set to ``madvise``) that stalls:
+      ``NUMPY_MADVISE_HUGEPAGE=0`` (numpy's own switch, read when numpy is imported; a
+      value the user set is kept).
     """
     import ctypes
+    import os
 
+    os.environ.setdefault("NUMPY_MADVISE_HUGEPAGE", "0")
     try:
         mallopt = ctypes.CDLL(None).mallopt  # the C library the interpreter runs on
     except (OSError, AttributeError):
@@ -455,7 +461,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(stop.code or 0)
     from .errors import EXIT_CODES, KiriError
 
-    _keep_freed_memory()
+    _tune_memory()
     try:
         return run(args)
     except KiriError as error:
