@@ -1,6 +1,6 @@
 """Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 5 x 10^4, 10^5 and 10^6 faces.
 
-    python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--out outputs/benchmark.md]
+    python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -9,8 +9,10 @@ exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
 - times the whole command ``kiri-inverse TARGET -o OUT.dxf --report R.json`` in a fresh
   process, several runs (median), and measures the peak memory (max RSS) of each;
 - reads the time of every pipeline step from the report (median over the runs);
-- times the naive baseline in the same run: potpourri3d's heat-method distance solver
-  built on the whole mesh, and the distance it gives between the geodesic's end points;
+- times the naive baseline in the same run, between the command's first runs (median of
+  ``--naive-runs``, so that both see the machine alike): potpourri3d's heat-method
+  distance solver built on the whole mesh, and the distance it gives between the
+  geodesic's end points;
 - prints a table with the ratios and the geodesic errors and writes it as Markdown.
 """
 
@@ -84,6 +86,8 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmark.md")
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
+    parser.add_argument("--naive-runs", type=int, default=3,
+                        help="times the baseline is built per size, between the command's runs (median; default 3)")
     args = parser.parse_args()
     cli = str(Path(sys.executable).with_name("kiri-inverse"))
     rows, steps_table = [], []
@@ -92,7 +96,7 @@ def main() -> None:
         folder = Path(tmp)
         for size in args.sizes:
             target, n_faces = make_target(size, folder)
-            walls, peaks, timings, lengths = [], [], [], []
+            walls, peaks, timings, lengths, naive = [], [], [], [], []
             for run in range(args.runs):
                 report = folder / f"r{run}.json"
                 wall, peak, code = measure([cli, str(target), "-o", str(folder / "o.dxf"), "--report", str(report), "-q"])
@@ -103,6 +107,10 @@ def main() -> None:
                 peaks.append(peak)
                 timings.append(data["timings_s"])
                 lengths.append(data["geodesic_length"])
+                if not args.no_naive and run < args.naive_runs:  # interleaved: both see the machine alike
+                    out = subprocess.run([sys.executable, "-c", _NAIVE, str(target)], capture_output=True, text=True,
+                                         check=True)
+                    naive.append([float(value) for value in out.stdout.split()])
             steps = {name: statistics.median(t[name] for t in timings) for name in timings[0]}
             row = {
                 "faces": n_faces,
@@ -111,11 +119,10 @@ def main() -> None:
                 "steps": steps,
                 "error": lengths[0] / EXACT - 1.0,
             }
-            if not args.no_naive:
-                out = subprocess.run([sys.executable, "-c", _NAIVE, str(target)], capture_output=True, text=True, check=True)
-                build, solve, distance, rss = out.stdout.split()
-                row.update(naive_build=float(build), naive_solve=float(solve),
-                           naive_error=float(distance) / EXACT - 1.0, naive_peak=int(rss) / 1024.0)
+            if naive:
+                build, solve, distance, rss = (statistics.median(column) for column in zip(*naive))
+                row.update(naive_build=build, naive_solve=solve, naive_error=distance / EXACT - 1.0,
+                           naive_peak=max(r[3] for r in naive) / 1024.0)
             rows.append(row)
             print(f"{n_faces:>9} faces: {row['wall']:.2f} s, {row['peak']:.0f} MiB", file=sys.stderr)
             steps_table.append((n_faces, steps))
@@ -123,7 +130,8 @@ def main() -> None:
         "# Benchmark",
         "",
         f"Made by `python benchmarks/run.py` on {time.strftime('%Y-%m-%d')}, {args.runs} runs per size "
-        f"(median), on this machine ({_machine()}). Targets: the half ellipsoid (40, 25, 20) mm; "
+        f"(median; the baseline {min(args.naive_runs, args.runs)} times, between them), on this machine "
+        f"({_machine()}). Targets: the half ellipsoid (40, 25, 20) mm; "
         f"exact geodesic {EXACT} mm.",
         "",
         "| faces | end to end (s) | peak memory (MiB) | geodesic error | heat-method build, whole mesh (s) | "
