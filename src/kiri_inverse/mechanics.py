@@ -11,8 +11,8 @@ Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stif
 - the boundary bends: ``EI_b dtheta^2 / (2 l)`` at each joint of each half, ``dtheta`` the
   change of the joint's turning from the flat precursor's, the two ends (where the halves
   meet, turning by twice the end segment's change) included. A strip ``b`` many times its
-  thickness (1.5 mm of PET 127 um: 12 times) carries an in-plane moment only up to its lateral-torsional
-  buckling moment ``M_cr = (pi / L_u) sqrt(E I_z G J)`` (``I_z = b t^3 / 12``,
+  thickness (1.5 mm of PET 127 um: 12 times) carries an in-plane moment only up to its
+  lateral-torsional buckling moment ``M_cr = (pi / L_u) sqrt(E I_z G J)`` (``I_z = b t^3 / 12``,
   ``J = b t^3 / 3 (1 - 0.63 t / b)``, ``G = E / (2 (1 + nu))``): past it the strip twists
   out of its plane instead of bending in it, and turns further at that moment. ``L_u`` is
   the strip's unbraced length at the joint: the arc between the discrete ribbons holding
@@ -35,7 +35,6 @@ stations) and the surface is built as there.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,6 +53,7 @@ Array = npt.NDArray[np.float64]
 
 #: A ribbon whose k is below this counts as taut (flat): its chord is within 5e-7 of its length.
 TAUT_K = 1e-3
+
 
 def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
     """Energy of each ribbon and its derivative with respect to its chord.
@@ -370,15 +370,6 @@ class ForceCurve:
     sag: Array
 
 
-def _follow(boundary: Array, stations: Array, strains: Array, sheet: Material, ribbon_width: float,
-            boundary_width: float, segments: int, start: Array | None = None) -> Iterator[Mechanics]:
-    """Solve along ``strains`` (ascending), each from the last solution."""
-    for eps in strains:
-        solution = solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start)
-        start = solution.phi
-        yield solution
-
-
 def force_curve(
     boundary: Array,
     stations: Array,
@@ -391,7 +382,10 @@ def force_curve(
     """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
     strains = np.asarray(strains, dtype=float)
     span = float(np.ptp(np.asarray(boundary)[:, 0]))
-    solutions = list(_follow(boundary, stations, strains, sheet, ribbon_width, boundary_width, segments))
+    solutions, start = [], None
+    for eps in strains:
+        solutions.append(solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start))
+        start = solutions[-1].phi
     energy = np.array([solution.energy for solution in solutions])
     force = np.gradient(energy, strains * span) if len(strains) > 1 else np.zeros(1)
     return ForceCurve(strain=strains, energy=energy, force=force, taut=np.array([m.taut for m in solutions]),
