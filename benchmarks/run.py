@@ -120,7 +120,7 @@ def main() -> None:
                 "error": lengths[0] / EXACT - 1.0,
             }
             if naive:
-                build, solve, distance, rss = (statistics.median(column) for column in zip(*naive))
+                build, solve, distance, _ = (statistics.median(column) for column in zip(*naive))
                 row.update(naive_build=build, naive_solve=solve, naive_error=distance / EXACT - 1.0,
                            naive_peak=max(r[3] for r in naive) / 1024.0)
             rows.append(row)

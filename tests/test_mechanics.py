@@ -42,7 +42,7 @@ def test_gradient_matches_finite_differences(circle):
     phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
     for lateral in (np.inf, LATERAL):  # elastic at any moment; capped (some joints past it here)
         analytic = energy_terms(phi, chain, *STIFF, lateral)[1]
-        numeric = approx_fprime(phi, lambda p: energy_terms(p, chain, *STIFF, lateral)[0], 1e-7)
+        numeric = approx_fprime(phi, lambda p, lateral=lateral: energy_terms(p, chain, *STIFF, lateral)[0], 1e-7)
         assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
     turn = np.abs(np.diff(phi) - np.diff(chain.phi0))
     assert np.any(STIFF[0] * turn / chain.step > LATERAL / chain.unbraced[1:-1])
