@@ -281,13 +281,21 @@ def edge_topology(faces: npt.NDArray[np.intp]) -> Topology:
     end = faces[:, [1, 2, 0]].T.ravel().astype(np.int64)
     low, high = np.minimum(start, end), np.maximum(start, end)
     size = np.int64(high.max() + 1)
-    order, starts = sorted_runs(low * size + high)
-    counts = np.diff(starts, append=len(order))
-    forward = np.add.reduceat((start < end)[order], starts)
+    # Each directed edge's key: the undirected edge, then whether it runs from low to high.
+    key = low * size + high
+    key <<= 1
+    key |= start < end
+    ordered = np.sort(key)  # by edge, then by direction: no index needed
+    edge = ordered >> 1
+    first = np.ones(len(edge), dtype=bool)
+    np.not_equal(edge[1:], edge[:-1], out=first[1:])
+    starts = np.flatnonzero(first)
+    counts = np.diff(starts, append=len(edge))
+    forward = np.add.reduceat(ordered & 1, starts)
     shared = counts == 2
     consistent = bool(np.all(forward[shared] == 1))
-    first = order[starts]
-    edges = np.column_stack([low[first], high[first]]).astype(np.intp)
+    edge = edge[starts]
+    edges = np.column_stack([edge // size, edge % size]).astype(np.intp)
     return Topology(edges=edges, counts=counts.astype(np.intp), consistent=consistent)
 
 
