@@ -80,7 +80,9 @@ def _largest_component(
     indptr = np.zeros(n_vertices + 1, dtype=np.intp)
     np.cumsum(np.bincount(low, minlength=n_vertices), out=indptr[1:])
     graph = csr_array((np.ones(len(low), dtype=np.int8), high, indptr), shape=(n_vertices,) * 2)
-    _, label = connected_components(graph, directed=True, connection="weak")
+    count, label = connected_components(graph, directed=True, connection="weak")
+    if count == 1:
+        return np.ones(len(faces), dtype=bool), 1
     face_label = label[faces[:, 0]]
     sizes = np.bincount(face_label)
     return face_label == np.argmax(sizes), int(np.count_nonzero(sizes))
@@ -170,7 +172,8 @@ def _clean(
     doubled_area = doubled_areas(vertices[faces])
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
     keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
-    faces = faces[keep]
+    if not keep.all():
+        faces = faces[keep]
     if len(faces) == 0:
         raise MeshError(f"{source}: every face of the mesh is degenerate")
     topology: Topology | None = edge_topology(faces)
