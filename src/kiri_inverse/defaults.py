@@ -42,6 +42,6 @@ SYMMETRY_TOLERANCE = 0.01
 #: Vertices on one point of a grid of this spacing (a share of the target's size) are one vertex.
 MERGE_TOLERANCE = 1e-9
 #: Half-width of the band of the target the geodesic is first solved on, over its length.
-GEODESIC_BAND = 0.04
+GEODESIC_BAND = 0.02
 #: Millimetres per unit of the target file.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
