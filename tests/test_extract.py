@@ -70,3 +70,20 @@ def test_closed_mesh_and_holes_are_refused():
     top = annulus.slice_plane([0, 0, 0], [0, 0, 1])
     with pytest.raises(MeshError, match="boundary loops"):
         orient(mesh_from_arrays(top.vertices, top.faces))
+
+
+def test_a_geodesic_that_strays_past_the_first_band_is_found_on_a_wider_one(monkeypatch):
+    import kiri_inverse.extract as extract_module
+    from kiri_inverse.load import load_mesh
+
+    from .conftest import ROOT
+
+    target = orient(load_mesh(ROOT / "targets" / "droplet.stl"))
+    station = widest_station(target.boundary)
+    path = geodesic(target, station)
+    # The droplet's geodesic strays 0.27 mm from its station's plane; a first band of
+    # +-0.008 mm cannot hold it, so the band doubles until the path keeps off its edge.
+    assert np.abs(path[:, 0] - station).max() > 0.2
+    monkeypatch.setattr(extract_module, "GEODESIC_BAND", 1e-4)
+    narrow = geodesic(target, station)
+    assert polyline_length(narrow) == pytest.approx(polyline_length(path), rel=1e-9)
