@@ -45,7 +45,7 @@ def test_gradient_matches_finite_differences(circle):
         numeric = approx_fprime(phi, lambda p, lateral=lateral: energy_terms(p, chain, *STIFF, lateral)[0], 1e-7)
         assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
     turn = np.abs(np.diff(phi) - np.diff(chain.phi0))
-    assert np.any(STIFF[0] * turn / chain.step > LATERAL / chain.unbraced[1:-1])
+    assert np.any(STIFF[0] * turn / chain.joints[1:-1] > LATERAL / chain.unbraced[1:-1])
 
 
 def test_boundary_energy_is_the_rods_and_capped_at_the_lateral_torsional_moment():
@@ -244,7 +244,7 @@ def test_paper_like_biconcave_sheet_turns_its_edges_straight_at_a_critical_strai
     # edges straighten while the centre ribbons stay taut, then every ribbon buckles.
     pattern = make_pattern(precursor_outline("biconcave:40x60:22"), 0.75, 0.75)
     found = critical_strain(pattern.boundary, pattern.stations, (1.3, 1.6), PET, 0.75, 0.75, segments=80)
-    # The paper's ~1.42; this model 1.469 with 80 segments, 1.488 with 120, 1.494 with 160,
+    # The paper's ~1.42; this model 1.433 with 80 segments, 1.454 with 120, 1.462 with 160,
     # before the strain limit 1.755 where the whole boundary would be straight.
     assert found == pytest.approx(1.42, abs=0.08)
     half = len(pattern.stations) // 2

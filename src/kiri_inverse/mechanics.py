@@ -77,7 +77,7 @@ class _Chain:
     """The upper half of the boundary as a chain, and where the ribbons hold it."""
 
     flat: Array  # (N + 1, 2) nodes of the flat precursor, from the left end to the right
-    step: float
+    steps: Array  # (N,) each segment's length, which it keeps
     phi0: Array  # (N,) flat directions
     node: npt.NDArray[np.intp]  # (q,) segment each ribbon is attached in
     weight: Array  # (q,) position along that segment
@@ -86,8 +86,14 @@ class _Chain:
     unbraced: Array  # (N + 1,) the boundary's unbraced length at each joint (0 and N: the ends)
 
     def nodes(self, phi: Array) -> Array:
-        steps = self.step * np.column_stack([np.cos(phi), np.sin(phi)])
+        steps = self.steps[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
         return np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+
+    @property
+    def joints(self) -> Array:
+        """The length each joint's bending is spread over (``N + 1``, the ends included):
+        half of each segment beside it, a whole one at an end (its mirror image is the other)."""
+        return np.concatenate([[self.steps[0]], 0.5 * (self.steps[:-1] + self.steps[1:]), [self.steps[-1]]])
 
     def attachment_y(self, phi: Array) -> Array:
         y = self.nodes(phi)[:, 1]
@@ -98,11 +104,17 @@ class _Chain:
         segments = np.arange(len(phi))
         below = (segments[None, :] < self.node[:, None]).astype(float)
         below += self.weight[:, None] * (segments[None, :] == self.node[:, None])
-        return below * self.step * np.cos(phi)[None, :]
+        return below * (self.steps * np.cos(phi))[None, :]
 
 
 def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
-    """Resample the upper half of a mirror-symmetric boundary into a chain."""
+    """Resample the upper half of a mirror-symmetric boundary into a chain.
+
+    The nodes are spread evenly by arc length over the boundary and each segment keeps the
+    length between its nodes, so that the flat chain is the boundary's polygon exactly
+    (with even segments, a segment across a corner would be as long as the arc it cuts
+    off, and the chain longer than the sheet).
+    """
     centre_y = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
     loop = boundary - [0.0, centre_y]
     upper = upper_half(loop)  # from the left end on the axis to the right, over the top
@@ -123,11 +135,17 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     held = np.concatenate([[0.0], np.sort(node + weight), [segments]])
     around = np.clip(np.searchsorted(held, np.arange(segments + 1), side="right"), 1, len(held) - 1)
     unbraced = np.maximum(held[around] - held[around - 1], 1.0) * s[1]
-    return _Chain(flat=flat - flat[0], step=float(s[1]), phi0=phi0, node=node, weight=weight,
-                  lengths=high - low, stations=np.asarray(stations, dtype=float), unbraced=unbraced)
+    steps = np.linalg.norm(np.diff(flat, axis=0), axis=1)
+    # Each ribbon is as long as its chord in the sheet, or as the flat chain's chord where the
+    # chain's straight segments pass outside the curved boundary (by a few micrometres), so
+    # that the flat sheet itself meets the chain's constraints.
+    rest = (1.0 - weight) * flat[node, 1] + weight * flat[node + 1, 1]
+    lengths = np.maximum(high - low, 2.0 * rest)
+    return _Chain(flat=flat - flat[0], steps=steps, phi0=phi0, node=node, weight=weight,
+                  lengths=lengths, stations=np.asarray(stations, dtype=float), unbraced=unbraced)
 
 
-def _joint_energy(turn: Array, stiffness: float, step: float, cap: Array) -> tuple[Array, Array]:
+def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array) -> tuple[Array, Array]:
     """Energy of joints turned by ``turn`` from their flat turning, and its derivative.
 
     The moment ``M_c tanh(EI turn / (step M_c))``: elastic (``EI turn / step``) while small
@@ -155,10 +173,11 @@ def energy_terms(
     """
     cap = lateral / chain.unbraced
     turn = np.diff(phi) - np.diff(chain.phi0)
-    inner, inner_moment = _joint_energy(turn, boundary_stiffness, chain.step, cap[1:-1])
+    joints = chain.joints
+    inner, inner_moment = _joint_energy(turn, boundary_stiffness, joints[1:-1], cap[1:-1])
     # At each end the two halves meet, turning by twice the end segment's change.
     end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
-    ends, end_moment = _joint_energy(end, boundary_stiffness, chain.step, cap[[0, -1]])
+    ends, end_moment = _joint_energy(end, boundary_stiffness, joints[[0, -1]], cap[[0, -1]])
     grad = np.zeros_like(phi)
     grad[1:] += 2.0 * inner_moment  # both halves
     grad[:-1] -= 2.0 * inner_moment
@@ -235,9 +254,9 @@ def solve(
     chain = _chain(loop, stations, segments)
     span = float(np.ptp(loop[:, 0]))
     target = (1.0 + eps) * span
-    if not eps > 0 or target >= chain.step * segments * (1 - 1e-9):
+    if not eps > 0 or target >= chain.steps.sum() * (1 - 1e-9):
         raise InfeasibleError(
-            f"strain {eps:.4g} is outside what this precursor takes: (0, {chain.step * segments / span - 1:.4g})"
+            f"strain {eps:.4g} is outside what this precursor takes: (0, {chain.steps.sum() / span - 1:.4g})"
             " (at the limit its boundary is straight)"
         )
     young = sheet.young_modulus * 1e3  # GPa -> N/mm^2
@@ -259,7 +278,7 @@ def solve(
         return np.array([end[0] - target, end[1]])
 
     def stretch_jacobian(phi: Array) -> Array:
-        return chain.step * np.vstack([-np.sin(phi), np.cos(phi)])
+        return chain.steps * np.vstack([-np.sin(phi), np.cos(phi)])
 
     watched = np.arange(1, segments)  # the nodes kept above the axis (all but the ends)
 
@@ -269,7 +288,7 @@ def solve(
         return np.concatenate([chain.lengths - 2.0 * chain.attachment_y(phi), chain.nodes(phi)[watched, 1]])
 
     def slack_jacobian(phi: Array) -> Array:
-        above = (np.arange(len(phi))[None, :] < watched[:, None]) * chain.step * np.cos(phi)[None, :]
+        above = (np.arange(len(phi))[None, :] < watched[:, None]) * (chain.steps * np.cos(phi))[None, :]
         return np.vstack([-2.0 * chain.attachment_jacobian(phi), above])
 
     def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
@@ -283,7 +302,7 @@ def solve(
                 {"type": "eq", "fun": stretch, "jac": stretch_jacobian},
                 {"type": "ineq", "fun": slack, "jac": slack_jacobian},
             ],
-            options={"maxiter": 1000, "ftol": 1e-14},
+            options={"maxiter": 1000, "ftol": 1e-12},
         )
 
     def violation(phi: Array) -> float:
