@@ -193,10 +193,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _check_outputs(outputs: Sequence[tuple[str | None, str]], no_clobber: bool) -> None:
+    """Each output path given (with its option's name) can be written, before any work."""
+    from .files import check_output_path
+
+    for path, option in outputs:
+        if path is not None:
+            check_output_path(path, option, no_clobber=no_clobber)
+
+
 def _run(args: argparse.Namespace) -> int:
     from .pipeline import design
     from .errors import OptionError
-    from .files import MESH_FORMATS, check_output_path
+    from .files import MESH_FORMATS
     from .orient import parse_axis
     from .material import material
     from .progress import Progress
@@ -211,9 +220,7 @@ def _run(args: argparse.Namespace) -> int:
         (args.svg, "--svg"),
         (args.preview, "--preview"),
     ]
-    for path, option in outputs:
-        if path is not None:
-            check_output_path(path, option, no_clobber=args.no_clobber)
+    _check_outputs(outputs, args.no_clobber)
     if args.predicted is not None:
         if Path(args.predicted).suffix.lower() not in MESH_FORMATS:
             raise OptionError(f"--predicted: {args.predicted} must end in {' or '.join(MESH_FORMATS)}")
@@ -313,16 +320,14 @@ def build_forward_parser() -> argparse.ArgumentParser:
 
 def _run_forward(args: argparse.Namespace) -> int:
     from .errors import OptionError
-    from .files import MESH_FORMATS, check_output_path
+    from .files import MESH_FORMATS
     from .forward_design import forward_design
 
     named = args.precursor.lower().endswith((".dxf", ".json"))
     stem = Path(args.precursor).stem if named else args.precursor.split(":")[0]
     output = args.output or f"{stem}-shape.stl"
     outputs = [(output, "--output"), (args.report, "--report"), (args.preview, "--preview"), (args.dxf, "--dxf")]
-    for path, option in outputs:
-        if path is not None:
-            check_output_path(path, option, no_clobber=args.no_clobber)
+    _check_outputs(outputs, args.no_clobber)
     if Path(output).suffix.lower() not in MESH_FORMATS:
         raise OptionError(f"--output: {output} must end in {' or '.join(MESH_FORMATS)}")
     is_layout = args.precursor.lower().endswith(".json")
@@ -397,16 +402,11 @@ def build_sweep_parser() -> argparse.ArgumentParser:
 
 def _run_sweep(args: argparse.Namespace) -> int:
     from .errors import OptionError
-    from .files import check_output_path
     from .sweep import sweep
 
-    for path, option in ((args.output, "--output"), (args.plot, "--plot")):
-        if path is not None:
-            check_output_path(path, option, no_clobber=args.no_clobber)
+    _check_outputs(((args.output, "--output"), (args.plot, "--plot")), args.no_clobber)
     if args.jobs is not None and args.jobs < 1:
         raise OptionError(f"--jobs: must be 1 or more, not {args.jobs}")
-    if any(abs(k) >= 1 for k in args.kbo):
-        raise OptionError("--kbo: each k_bo must be in (-1, 1)")
     result = sweep(args.kbo, args.strains, args.width, args.height, jobs=args.jobs)
     result.write_csv(args.output)
     if args.plot is not None:

@@ -95,14 +95,12 @@ def mesh_from_arrays(
     source: str = "<arrays>",
     scale: float = 1.0,
     strict: bool = False,
-    merge: bool = True,
 ) -> Mesh:
     """Check and clean a mesh given as arrays; scale it to millimetres.
 
-    Cleaning merges duplicate vertices (unless ``merge`` is false: the caller has joined
-    them already), removes degenerate and duplicate faces and, when the mesh is in several
-    pieces, keeps the largest (``strict`` refuses instead). What was changed is recorded
-    in ``Mesh.repairs``.
+    Cleaning merges duplicate vertices, removes degenerate and duplicate faces and, when
+    the mesh is in several pieces, keeps the largest (``strict`` refuses instead). What
+    was changed is recorded in ``Mesh.repairs``.
 
     Raises
     ------
@@ -135,7 +133,7 @@ def mesh_from_arrays(
         )
     if factor != 1.0:
         vertices = vertices * factor
-    vertices, faces, repairs, topology = _clean(vertices, faces.astype(np.intp, copy=False), source, strict, merge)
+    vertices, faces, repairs, topology = _clean(vertices, faces.astype(np.intp, copy=False), source, strict)
     if (topology.counts > 2).any():
         raise MeshError(
             f"{source}: {int((topology.counts > 2).sum())} edges are shared by more than two faces "
@@ -159,13 +157,12 @@ def mesh_from_arrays(
 
 
 def _clean(
-    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool, merge: bool
+    vertices: npt.NDArray[np.float64], faces: npt.NDArray[np.intp], source: str, strict: bool
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp], dict[str, int], Topology]:
     """Merge vertices, drop degenerate and duplicate faces, keep the largest piece; the
     cleaned mesh's edge topology."""
     n_used = int(np.count_nonzero(np.bincount(faces.ravel(), minlength=len(vertices))))
-    if merge:
-        vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
+    vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)

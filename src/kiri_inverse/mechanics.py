@@ -36,6 +36,7 @@ stations) and the surface is built as there.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import numpy.typing as npt
@@ -44,7 +45,8 @@ from scipy.optimize import minimize
 from .elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
 from .errors import InfeasibleError
 from .forward import Predicted, close_ends, place_ribbons
-from .geometry import chords, upper_half
+from .geometry import perimeter_preserving_scale, upper_half, widths
+from .numeric import bisect
 from .material import Material
 
 __all__ = ["ForceCurve", "Mechanics", "critical_strain", "energy_terms", "force_curve", "lateral_stiffness", "solve"]
@@ -122,7 +124,6 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     s = np.linspace(0.0, arc[-1], segments + 1)
     flat = np.column_stack([np.interp(s, arc, upper[:, 0]), np.interp(s, arc, upper[:, 1])])
     phi0 = np.arctan2(*np.diff(flat, axis=0)[:, ::-1].T)
-    low, high = chords(loop, stations)
     # Each ribbon holds the chain where the upper boundary crosses its station.
     node = np.empty(len(stations), dtype=np.intp)
     weight = np.empty(len(stations))
@@ -140,7 +141,7 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     # chain's straight segments pass outside the curved boundary (by a few micrometres), so
     # that the flat sheet itself meets the chain's constraints.
     rest = (1.0 - weight) * flat[node, 1] + weight * flat[node + 1, 1]
-    lengths = np.maximum(high - low, 2.0 * rest)
+    lengths = np.maximum(widths(loop, stations), 2.0 * rest)
     return _Chain(flat=flat - flat[0], steps=steps, phi0=phi0, node=node, weight=weight,
                   lengths=lengths, stations=np.asarray(stations, dtype=float), unbraced=unbraced)
 
@@ -335,8 +336,6 @@ def lateral_stiffness(sheet: Material, width: float) -> float:
 
 def _affine_r(chain: _Chain, target: float) -> float:
     """The across scale that keeps the chain's length when its span becomes ``target``."""
-    from .geometry import perimeter_preserving_scale
-
     half = np.vstack([chain.flat, chain.flat[::-1][1:-1] * [1, -1]])
     return perimeter_preserving_scale(half, target / float(np.ptp(chain.flat[:, 0])), fixed_axis=0)
 
@@ -424,20 +423,19 @@ def critical_strain(
     """The strain past which a concave upper edge is straight: where its sag reaches 0.
 
     Bisects ``bracket`` (strains at which the edge is still concave and no longer is) to
-    ``tolerance``, each strain solved from the affine start.
+    ``tolerance`` (:func:`kiri_inverse.numeric.bisect`), each strain solved once, from the
+    affine start.
 
     Raises
     ------
     InfeasibleError
         When ``bracket`` does not bracket the sag's change of sign.
     """
+    @cache
     def sag(eps: float) -> float:
         return solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments).sag
 
     low, high = bracket
     if not (sag(low) < 0.0 <= sag(high)):
         raise InfeasibleError(f"the upper edge does not turn straight between strains {low:.4g} and {high:.4g}")
-    while high - low > tolerance:
-        middle = 0.5 * (low + high)
-        low, high = (low, middle) if sag(middle) >= 0.0 else (middle, high)
-    return 0.5 * (low + high)
+    return bisect(sag, low, high, tolerance)

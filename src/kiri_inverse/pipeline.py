@@ -34,7 +34,7 @@ from .forward import Predicted, forward
 from .load import Mesh, load_mesh, mesh_from_arrays
 from .mapping import Precursor, map_eq4
 from .errors import DesignRuleError, OptionError
-from .geometry import chords
+from .geometry import widths
 from .orient import Target, orient
 from .material import Material, RibbonStrain, material, ribbon_strain
 from .pattern import Pattern, make_pattern
@@ -395,13 +395,13 @@ def design(
         with clock("sheet"):
             laid_out = make_sheet(pattern, precursor.eps_re, sheet_options)
             checked = check_rules(laid_out, rules)
-            lengths = np.subtract(*chords(pattern.boundary, pattern.stations)[::-1])
+            lengths = widths(pattern.boundary, pattern.stations)
             strain = ribbon_strain(lengths, pattern.stations + laid_out.offset[0], fit.k, sheet_material)
             if strict_strain and strain.exceeded:
                 raise DesignRuleError(
                     f"the shortest ribbon ({strain.worst_length:.1f} mm) bends to a peak strain of "
                     f"{100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
-                    f"{sheet_material.name} (--strict-strain)"
+                    f"{sheet_material.name} (--strict)"
                 )
         predicted = result = None
         if check:
