@@ -14,7 +14,6 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial import cKDTree
 
 from .geometry import closest_on_triangles, point_polyline_distance, sample_surface
 
@@ -69,6 +68,8 @@ class Surface:
     """
 
     def __init__(self, vertices: Array, faces: npt.NDArray[np.intp], samples: int = 0, seed: int = 0) -> None:
+        from scipy.spatial import cKDTree  # imported here: see pipeline.warm_up
+
         self.triangles = vertices[faces]
         self.samples = sample_surface(self.triangles, samples, seed) if samples else np.empty((0, 3))
         centroids = self.triangles[:, 0] + self.triangles[:, 1]

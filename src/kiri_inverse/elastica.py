@@ -19,8 +19,6 @@ from functools import cache
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial import cKDTree
-from scipy.special import ellipe, ellipj, ellipk, elliprd, elliprf
 
 from .defaults import FIT_SAMPLES, FLAT_TOLERANCE
 from .errors import InfeasibleError
@@ -46,26 +44,34 @@ __all__ = [
 Array = npt.NDArray[np.float64]
 
 
+def _special():  # noqa: ANN202 - the module scipy.special
+    """scipy.special, imported on first use rather than with this module (its import takes
+    ~0.15 s, which :func:`kiri_inverse.design` spends on a second thread while it loads)."""
+    import scipy.special
+
+    return scipy.special
+
+
 def ellipeinc(phi: npt.ArrayLike, m: float) -> Array:
     """Incomplete elliptic integral of the second kind ``E(phi | m)``, |phi| <= pi/2.
 
     Carlson's form ``sin(phi) R_F(c, d, 1) - (m/3) sin(phi)^3 R_D(c, d, 1)`` with
     ``c = cos(phi)^2``, ``d = 1 - m sin(phi)^2``.
 
-    >>> abs(float(ellipeinc(np.pi / 2, 0.36)) - float(ellipe(0.36))) < 1e-14
+    >>> abs(float(ellipeinc(np.pi / 2, 0.36)) - float(_special().ellipe(0.36))) < 1e-14
     True
     """
     phi = np.asarray(phi, dtype=float)
     s = np.sin(phi)
     c = np.cos(phi) ** 2
     d = 1.0 - m * s * s
-    return np.asarray(s * elliprf(c, d, 1.0) - (m / 3.0) * s**3 * elliprd(c, d, 1.0))
+    return np.asarray(s * _special().elliprf(c, d, 1.0) - (m / 3.0) * s**3 * _special().elliprd(c, d, 1.0))
 
 
 def chord_ratio(k: npt.ArrayLike) -> Array:
     """Chord over length of the elastica of modulus ``k``: ``2 E / K - 1``."""
     m = np.asarray(k, dtype=float) ** 2
-    return np.asarray(2.0 * ellipe(m) / ellipk(m) - 1.0)
+    return np.asarray(2.0 * _special().ellipe(m) / _special().ellipk(m) - 1.0)
 
 
 @cache
@@ -93,7 +99,7 @@ def modulus_from_chord_ratio(r: float) -> float:
 def rise(length: npt.ArrayLike, k: npt.ArrayLike) -> Array:
     """Midpoint rise ``A = k L / K`` of ribbons of flat length ``L`` (elementwise)."""
     k = np.asarray(k, dtype=float)
-    return np.asarray(k * np.asarray(length, dtype=float) / ellipk(k * k))
+    return np.asarray(k * np.asarray(length, dtype=float) / _special().ellipk(k * k))
 
 
 def end_angle(k: float) -> float:
@@ -103,19 +109,19 @@ def end_angle(k: float) -> float:
 
 def peak_curvature(length: npt.ArrayLike, k: float) -> Array:
     """Curvature at the midpoint, ``2 k lam = 4 k K / L``."""
-    return np.asarray(4.0 * k * ellipk(k * k) / np.asarray(length, dtype=float))
+    return np.asarray(4.0 * k * _special().ellipk(k * k) / np.asarray(length, dtype=float))
 
 
 def bending_energy(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
     """Bending energy ``U = 8 EI K (E - (1 - k^2) K) / L`` of ribbons (elementwise)."""
     m = np.asarray(k, dtype=float) ** 2
-    K, E = ellipk(m), ellipe(m)
+    K, E = _special().ellipk(m), _special().ellipe(m)
     return np.asarray(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / np.asarray(length, dtype=float))
 
 
 def end_force(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
     """Compressive end force ``P = EI lam^2 = 4 EI K^2 / L^2`` (``-dU/dchord``; Euler's at k = 0)."""
-    K = ellipk(np.asarray(k, dtype=float) ** 2)
+    K = _special().ellipk(np.asarray(k, dtype=float) ** 2)
     return np.asarray(4.0 * bending_stiffness * K**2 / np.asarray(length, dtype=float) ** 2)
 
 
@@ -145,9 +151,9 @@ def ribbon(length: float, k: float, samples: int) -> tuple[Array, Array, Array]:
         Deflection from the chord (positive, zero at the ends).
     """
     m = k * k
-    lam = 2.0 * ellipk(m) / length
+    lam = 2.0 * _special().ellipk(m) / length
     s = np.linspace(-0.5 * length, 0.5 * length, samples)
-    _, cn, _, phase = ellipj(lam * s, m)
+    _, cn, _, phase = _special().ellipj(lam * s, m)
     y = (2.0 / lam) * ellipeinc(np.clip(phase, -np.pi / 2, np.pi / 2), m) - s
     w = (2.0 * k / lam) * cn
     w[[0, -1]] = 0.0
@@ -219,6 +225,8 @@ def _plane_coordinates(points: Array) -> Array:
 
 def _residual_rms(coords: Array, chord: float, k: float) -> float:
     """RMS distance of curve points (in plane coordinates) from an elastica of given chord."""
+    from scipy.spatial import cKDTree  # imported here: see pipeline.warm_up
+
     _, y, w = ribbon(chord / float(chord_ratio(k)), k, FIT_SAMPLES)
     curve = np.column_stack([y, w, np.zeros_like(y)])
     _, nearest = cKDTree(curve).query(coords)

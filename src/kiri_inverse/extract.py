@@ -18,9 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
-from scipy.spatial import cKDTree
 
 from .defaults import GEODESIC_BAND
 from .errors import MeshError, OptionError
@@ -85,6 +82,10 @@ def widest_station(boundary: Array) -> float:
 
 def _chain(segments: Array, tolerance: float) -> list[Array]:
     """Join line segments ``(n, 2, 3)`` into polylines, longest first."""
+    from scipy.sparse import coo_matrix  # imported here: see pipeline.warm_up
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
     points = segments.reshape(-1, 3)
     pairs = cKDTree(points).query_pairs(tolerance, output_type="ndarray")
     graph = coo_matrix(

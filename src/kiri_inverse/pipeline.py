@@ -361,25 +361,27 @@ def design(
     name = Path(target).stem if isinstance(target, str | os.PathLike) else "kiri-inverse"
     sheet_options = sheet or SheetOptions(name=name)
     clock = _Clock(progress)
-    with clock("load"):
-        mesh = _as_mesh(target, units, scale, strict)
-    with clock("open"):
-        mesh = open_surface(mesh, cut_plane, stretch_axis)
-    if sheet_length is not None:
-        if not (np.isfinite(sheet_length) and sheet_length > 0):
-            raise OptionError(f"--length: must be a positive length in mm, not {sheet_length}")
-        with clock("size"):
-            # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
-            first = orient(mesh, stretch_axis, force=force)
-            fit = fit_elastica(extract(first, None).geodesic)
-            eta_x = _precursor(method, first, first.boundary, fit).eta_x
-            factor = sheet_length / (eta_x * first.length)
-            mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
-    with clock("orient"):
-        oriented = orient(mesh, stretch_axis, force=force)
-    # The target's half of the check needs only the target: it is made ready on a second
-    # thread while the geodesic is traced (numpy and the k-d tree let go of the GIL).
+    # One helper thread: it imports the packages the later steps need while the target
+    # loads (numpy lets go of the GIL), then makes the target's half of the check ready
+    # while the geodesic is traced (so does the k-d tree).
     with ThreadPoolExecutor(max_workers=1) as pool:
+        pool.submit(warm_up)
+        with clock("load"):
+            mesh = _as_mesh(target, units, scale, strict)
+        with clock("open"):
+            mesh = open_surface(mesh, cut_plane, stretch_axis)
+        if sheet_length is not None:
+            if not (np.isfinite(sheet_length) and sheet_length > 0):
+                raise OptionError(f"--length: must be a positive length in mm, not {sheet_length}")
+            with clock("size"):
+                # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
+                first = orient(mesh, stretch_axis, force=force)
+                fit = fit_elastica(extract(first, None).geodesic)
+                eta_x = _precursor(method, first, first.boundary, fit).eta_x
+                factor = sheet_length / (eta_x * first.length)
+                mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
+        with clock("orient"):
+            oriented = orient(mesh, stretch_axis, force=force)
         if check:
             on_target = clock.alongside(
                 pool, "check_target", Surface, oriented.vertices, oriented.faces, CHECK_SAMPLES, CHECK_SEED + 1
@@ -433,6 +435,22 @@ def design(
         method=method,
         model=model,
     )
+
+
+def warm_up() -> None:
+    """Import the packages that the steps after the load need (scipy's special functions,
+    sparse graphs and k-d trees, potpourri3d, and ezdxf for the DXF).
+
+    :func:`design` runs this on its helper thread while the target loads: the modules
+    that need these import them where they are used, so that importing the package is
+    quick and the ~0.4 s of imports overlap the load instead of preceding it.
+    """
+    # In the order the steps need them: the load's components, the geodesic, the fit, the DXF.
+    import scipy.sparse.csgraph  # noqa: F401
+    import scipy.spatial  # noqa: F401
+    import potpourri3d  # noqa: F401
+    import scipy.special  # noqa: F401
+    import ezdxf  # noqa: F401
 
 
 def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], fit: ElasticaFit) -> Precursor:
