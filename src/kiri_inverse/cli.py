@@ -156,9 +156,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
-    parser.add_argument("--method", choices=["eq4", "isometric"], default="eq4",
+    parser.add_argument("--method", choices=["eq4", "isometric", "tuned"], default="eq4",
                         help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
-                        "station's geodesic, the boundary's length kept locally")
+                        "station's geodesic, the boundary's length kept locally; tuned: those ribbons' "
+                        "lengths tuned so that the mechanics model's shape comes nearest the target "
+                        "(about a minute; check it with --model mechanics)")
     parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
                         help="forward model of the check (default affine)")
     cut = parser.add_argument_group("the cut file")

@@ -17,6 +17,13 @@ __all__ = [
     "RIBBON_WIDTH",
     "ROUNDNESS",
     "SYMMETRY_TOLERANCE",
+    "TUNE_BUMPS",
+    "TUNE_EVALUATIONS",
+    "TUNE_ITERATIONS",
+    "TUNE_SAMPLES",
+    "TUNE_SEED",
+    "TUNE_SEGMENTS",
+    "TUNE_STEP",
     "UNITS",
 ]
 
@@ -32,6 +39,18 @@ FIT_SAMPLES = 801
 CHECK_SAMPLES = 10000
 #: Seed of those samples, so that a check is repeatable.
 CHECK_SEED = 0
+#: The tuned design (``--method tuned``): how many hat functions shape the ribbons' length
+#: factor, how many solves of the mechanics model Nelder-Mead may make, with how many
+#: chain segments and SLSQP iterations, its first step in each factor's log, and the points
+#: sampled on each surface (with their seed, other than the check's) for the distance it
+#: minimizes.
+TUNE_BUMPS = 5
+TUNE_EVALUATIONS = 120
+TUNE_SEGMENTS = 80
+TUNE_ITERATIONS = 200
+TUNE_STEP = 0.15
+TUNE_SAMPLES = 3000
+TUNE_SEED = 7
 #: A geodesic less than this much longer than its chord (relative) means a flat target.
 FLAT_TOLERANCE = 1e-6
 #: An outline whose second principal spread is above this share of the first is round:

@@ -22,6 +22,8 @@ The target is taken as mirror-symmetric about the xz plane (as :func:`orient` ch
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import numpy.typing as npt
 
@@ -31,16 +33,38 @@ from .geometry import polyline_length, upper_half
 from .mapping import Precursor
 from .orient import Target
 
-__all__ = ["map_isometric"]
+__all__ = ["Stations", "map_isometric", "measure_stations", "precursor_from_lengths"]
 
 Array = npt.NDArray[np.float64]
 
 
-def map_isometric(target: Target, stations: int | None = None) -> Precursor:
-    """The isometric precursor of a target (design frame, centred like Gamma).
+@dataclass(frozen=True)
+class Stations:
+    """The target's stations and their geodesics (design frame, mm).
 
-    ``stations`` geodesics are measured, evenly across the target (default 120, the
-    same at any scale, so that the design scales with the target).
+    Attributes
+    ----------
+    x : (n,) float
+        The stations, evenly across the target.
+    lengths, chords : (n,) float
+        Each station's geodesic length and chord.
+    arcs : (n + 1,) float
+        The target's upper boundary's arc length from its left end to the first station,
+        between neighbouring stations, and from the last to its right end.
+    span : float
+        The target's extent along x.
+    """
+
+    x: Array
+    lengths: Array
+    chords: Array
+    arcs: Array
+    span: float
+
+
+def measure_stations(target: Target, stations: int | None = None) -> Stations:
+    """Measure ``stations`` geodesics evenly across the target (default 120, the same at
+    any scale, so that the design scales with the target) with one solver build.
 
     Raises
     ------
@@ -61,22 +85,43 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
     upper = upper_half(boundary)
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(upper, axis=0), axis=1))])
     at = np.interp(xs, upper[:, 0], arc)  # the upper half runs monotonically in x here
-    ds = np.diff(np.concatenate([[0.0], at, [arc[-1]]]))
-    dh = _half_width_steps(lengths / 2.0, ds)
+    arcs = np.diff(np.concatenate([[0.0], at, [arc[-1]]]))
+    return Stations(x=xs, lengths=lengths, chords=chords, arcs=arcs, span=float(x1 - x0))
+
+
+def precursor_from_lengths(stations: Stations, lengths: Array) -> Precursor:
+    """The precursor whose ribbons at the ``stations`` are ``lengths`` long and whose
+    boundary is as long as the target's between neighbouring stations (design frame,
+    centred like Gamma)."""
+    ds = stations.arcs
+    dh = _half_width_steps(np.asarray(lengths, dtype=float) / 2.0, ds)
     du = np.sqrt(np.maximum(ds**2 - dh**2, 0.0))
     u = np.concatenate([[0.0], np.cumsum(du)])
     top = np.column_stack([u, np.concatenate([[0.0], np.cumsum(dh)])])
     top[-1, 1] = 0.0
     loop = np.vstack([top[::-1], (top * [1, -1])[1:-1]])  # counter-clockwise from the right end
     loop = loop - 0.5 * (loop.min(axis=0) + loop.max(axis=0))
-    eps_re = (x1 - x0) / u[-1] - 1.0
-    widest = int(np.argmax(chords))
+    eps_re = stations.span / u[-1] - 1.0
+    widest = int(np.argmax(stations.chords))
     return Precursor(
         boundary=loop,
         eta_x=float(1.0 / (1.0 + eps_re)),
-        eta_y=float(lengths[widest] / chords[widest]),
+        eta_y=float(lengths[widest] / stations.chords[widest]),
         eps_re=float(eps_re),
     )
+
+
+def map_isometric(target: Target, stations: int | None = None) -> Precursor:
+    """The isometric precursor of a target (design frame, centred like Gamma): each ribbon
+    as long as its station's geodesic (``stations`` of them, see :func:`measure_stations`).
+
+    Raises
+    ------
+    InfeasibleError
+        When a geodesic is no longer than its chord (flat there).
+    """
+    measured = measure_stations(target, stations)
+    return precursor_from_lengths(measured, measured.lengths)
 
 
 def _half_width_steps(wanted: Array, ds: Array) -> Array:
@@ -105,7 +150,7 @@ def _half_width_steps(wanted: Array, ds: Array) -> Array:
         method="SLSQP",
         bounds=list(zip(-ds, ds, strict=True)),
         constraints=[{"type": "eq", "fun": lambda dh: np.array([dh.sum()]), "jac": lambda dh: np.ones((1, n + 1))}],
-        options={"maxiter": 500, "ftol": 1e-14},
+        options={"maxiter": 500, "ftol": 1e-10},  # at 1e-14 its line search gives up at the optimum
     )
     if not result.success:
         raise InfeasibleError(f"the isometric precursor cannot be found: {result.message}")

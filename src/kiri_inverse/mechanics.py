@@ -235,11 +235,14 @@ def solve(
     segments: int = 160,
     start: Array | None = None,
     samples: int = 33,
+    iterations: int = 1000,
 ) -> Mechanics:
     """Solve the mechanics model of a precursor ``boundary`` with ribbons at ``stations``.
 
     ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start``, the
     chain's directions to start from, defaults to the affine model's boundary.
+    ``iterations`` bounds SLSQP's; a solution that meets the constraints (to 1e-6 mm) when
+    they run out is kept.
 
     Raises
     ------
@@ -303,7 +306,7 @@ def solve(
                 {"type": "eq", "fun": stretch, "jac": stretch_jacobian},
                 {"type": "ineq", "fun": slack, "jac": slack_jacobian},
             ],
-            options={"maxiter": 1000, "ftol": 1e-12},
+            options={"maxiter": iterations, "ftol": 1e-12},
         )
 
     def violation(phi: Array) -> float:

@@ -41,8 +41,12 @@ from .pattern import Pattern, make_pattern
 from .rules import Rules, check_rules
 from .sheet import Sheet, SheetOptions, make_sheet
 from .solid import open_surface
+from .tune import Tuned
 
-__all__ = ["Design", "design"]
+__all__ = ["METHODS", "Design", "design", "predict"]
+
+#: The ways a precursor can be found (``design(method=...)``, ``--method``).
+METHODS = ("eq4", "isometric", "tuned")
 
 TargetLike = str | os.PathLike[str] | Mesh | tuple[npt.ArrayLike, npt.ArrayLike]
 
@@ -166,6 +170,13 @@ class Design:
             "repairs": dict(target.repairs),
             "precursor_boundary": self.sheet.boundary.tolist(),
             "method": self.method,
+            "tuning": None if not isinstance(self.precursor, Tuned) else {
+                "stations": self.precursor.stations.tolist(),
+                "factors": self.precursor.factors.tolist(),
+                "start_distance_fraction": self.precursor.start_distance,
+                "distance_fraction": self.precursor.distance,
+                "evaluations": self.precursor.evaluations,
+            },
             "check": None if self.check is None else {"model": self.model, **self.check.as_dict()},
             "timings_s": dict(self.timings),
         }
@@ -193,9 +204,7 @@ class Design:
             f"geodesic    at x = {self.curves.station:.2f} mm: length {self.fit.length:.3f} mm, "
             f"chord {self.fit.chord:.3f} mm, k = {self.fit.k:.4f} (m = {self.fit.m:.4f})",
             f"elastica    free fit k = {self.fit.k_fit:.4f}, RMS {self.fit.fit_rms:.3f} mm",
-            (f"Eq. 4       eta_x = {self.eta_x:.4f}   eta_y = {self.eta_y:.4f}   " if self.method == "eq4"
-             else "isometric   every station's geodesic;   ")
-            + f"eps_re = {self.eps_re:.4f}",
+            _method_line(self.method, self.precursor) + f"eps_re = {self.eps_re:.4f}",
             f"sheet       {width:.2f} x {height:.2f} mm as cut ({self.pattern.size[0]:.2f} x "
             f"{self.pattern.size[1]:.2f} mm without tabs), {len(self.pattern.stations)} ribbons, "
             f"{len(self.pattern.cuts)} cuts (ribbon {self.pattern.ribbon_width:g} mm, "
@@ -334,10 +343,12 @@ def design(
         The sheet's material (default PET 127 um, the paper's).
     strict_strain : bool
         Refuse a design whose ribbons bend past the material's allowable strain.
-    method : {"eq4", "isometric"}
+    method : {"eq4", "isometric", "tuned"}
         How the precursor is found: the paper's Eq. 4 from one geodesic
-        (:mod:`kiri_inverse.mapping`), or every station's geodesic
-        (:mod:`kiri_inverse.isometric`).
+        (:mod:`kiri_inverse.mapping`), every station's geodesic
+        (:mod:`kiri_inverse.isometric`), or those ribbons' lengths tuned so that the
+        mechanics model's shape comes nearest the target (:mod:`kiri_inverse.tune`; about
+        a minute).
     model : {"affine", "mechanics"}
         The forward model of the check (:mod:`kiri_inverse.forward`,
         :mod:`kiri_inverse.mechanics`).
@@ -354,12 +365,14 @@ def design(
         ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_strain``
         bends too far).
     """
-    if method not in ("eq4", "isometric") or model not in ("affine", "mechanics"):
-        raise OptionError(f"--method must be eq4 or isometric and --model affine or mechanics, not {method!r}, {model!r}")
+    if method not in METHODS or model not in ("affine", "mechanics"):
+        raise OptionError(f"--method must be one of {', '.join(METHODS)} and --model affine or mechanics, "
+                          f"not {method!r}, {model!r}")
     rules = rules or Rules()
     sheet_material = sheet_material or material()
     name = Path(target).stem if isinstance(target, str | os.PathLike) else "kiri-inverse"
     sheet_options = sheet or SheetOptions(name=name)
+    cut = (sheet_material, ribbon_width, boundary_width, rules.min_cut)
     clock = _Clock(progress)
     # One helper thread: it imports the packages the later steps need while the target
     # loads (numpy lets go of the GIL), then makes the target's half of the check ready
@@ -377,7 +390,7 @@ def design(
                 # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
                 first = orient(mesh, stretch_axis, force=force)
                 fit = fit_elastica(extract(first, None).geodesic)
-                eta_x = _precursor(method, first, first.boundary, fit).eta_x
+                eta_x = _precursor(method, first, first.boundary, fit, cut).eta_x
                 factor = sheet_length / (eta_x * first.length)
                 mesh = dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
         with clock("orient"):
@@ -391,7 +404,8 @@ def design(
         with clock("fit"):
             fit = fit_elastica(curves.geodesic)
         with clock("map"):
-            precursor = _precursor(method, oriented, curves.boundary, fit)
+            precursor = _precursor(method, oriented, curves.boundary, fit, cut,
+                                   on_target.result() if check else None)
         with clock("pattern"):
             pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
         with clock("sheet"):
@@ -408,13 +422,7 @@ def design(
         predicted = result = None
         if check:
             with clock("forward"):
-                if model == "mechanics":
-                    from .mechanics import solve
-
-                    predicted = solve(pattern.boundary, pattern.stations, precursor.eps_re, sheet_material,
-                                      pattern.ribbon_width, pattern.boundary_width).predicted
-                else:
-                    predicted = forward(pattern.boundary, pattern.stations, precursor.eps_re, centre=pattern.centre)
+                predicted = predict(pattern, precursor.eps_re, model, sheet_material)
             with clock("check"):
                 on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
                 result = compare(on_predicted, predicted.backbone, on_target.result(), curves.backbone, oriented.length)
@@ -437,6 +445,18 @@ def design(
     )
 
 
+def predict(pattern: Pattern, eps: float, model: str = "affine", sheet_material: Material | None = None) -> Predicted:
+    """The shape ``pattern`` takes at strain ``eps`` under the forward ``model``: ``affine``
+    (:func:`kiri_inverse.forward.forward`) or ``mechanics`` (:func:`kiri_inverse.mechanics.solve`,
+    for ``sheet_material``, default PET 127 um)."""
+    if model == "mechanics":
+        from .mechanics import solve
+
+        return solve(pattern.boundary, pattern.stations, eps, sheet_material or material(), pattern.ribbon_width,
+                     pattern.boundary_width).predicted
+    return forward(pattern.boundary, pattern.stations, eps, centre=pattern.centre)
+
+
 def warm_up() -> None:
     """Import the packages that the steps after the load need (scipy's special functions,
     sparse graphs and k-d trees, potpourri3d, and ezdxf for the DXF).
@@ -446,20 +466,38 @@ def warm_up() -> None:
     quick and the ~0.4 s of imports overlap the load instead of preceding it.
     """
     # In the order the steps need them: the load's components, the geodesic, the fit, the DXF.
-    import scipy.sparse.csgraph  # noqa: F401
-    import scipy.spatial  # noqa: F401
-    import potpourri3d  # noqa: F401
-    import scipy.special  # noqa: F401
-    import ezdxf  # noqa: F401
+    import scipy.sparse.csgraph
+    import scipy.spatial
+    import potpourri3d
+    import scipy.special
+    import ezdxf
 
 
-def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], fit: ElasticaFit) -> Precursor:
-    """The precursor by the chosen method: Eq. 4 from G's fit, or every station's geodesic."""
+def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], fit: ElasticaFit,
+               cut: tuple[Material, float, float, float], surface: Surface | None = None) -> Precursor:
+    """The precursor by the chosen method: Eq. 4 from G's fit, every station's geodesic, or
+    those tuned under the mechanics model for the sheet ``cut`` (material, ribbon and
+    boundary widths, shortest cut) against the target's ``surface`` (made if not given)."""
     if method == "isometric":
         from .isometric import map_isometric
 
         return map_isometric(target)
+    if method == "tuned":
+        from .tune import map_tuned
+
+        return map_tuned(target, *cut, surface=surface)
     return map_eq4(boundary, fit.length, fit.chord)
+
+
+def _method_line(method: str, precursor: Precursor) -> str:
+    """The summary's line on how the precursor was found (up to its strain)."""
+    if isinstance(precursor, Tuned):
+        return (f"tuned       ribbons x {precursor.factors.min():.3f}..{precursor.factors.max():.3f} of their "
+                f"geodesics, model's shape {100 * precursor.start_distance:.2f} % -> "
+                f"{100 * precursor.distance:.2f} % from the target in {precursor.evaluations} solves;   ")
+    if method == "isometric":
+        return "isometric   every station's geodesic;   "
+    return f"Eq. 4       eta_x = {precursor.eta_x:.4f}   eta_y = {precursor.eta_y:.4f}   "
 
 
 class _Clock:
