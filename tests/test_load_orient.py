@@ -81,3 +81,16 @@ def test_parse_axis():
     for bad in ["w", "0,0,0", "1,2", "nan,0,0"]:
         with pytest.raises(ki.OptionError):
             parse_axis(bad)
+
+
+def test_face_count_is_told_before_the_target_is_read(droplet_mesh, tmp_path):
+    # design() imports the later steps' packages on a second thread only for large targets.
+    from kiri_inverse.files import write_mesh
+    from kiri_inverse.pipeline import _face_count
+
+    vertices, faces = droplet_mesh
+    path = tmp_path / "d.stl"
+    write_mesh(vertices, faces, path)  # binary: 84 + 50 bytes a face
+    assert _face_count(path) == len(faces) + 1
+    assert _face_count(tmp_path / "missing.stl") == 0
+    assert _face_count(mesh_from_arrays(vertices, faces)) == _face_count((vertices, faces)) == len(faces)

@@ -160,7 +160,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
                         "station's geodesic, the boundary's length kept locally; tuned: those ribbons' "
                         "lengths tuned so that the mechanics model's shape comes nearest the target "
-                        "(about a minute; check it with --model mechanics)")
+                        "(~30 s on the shipped targets; check it with --model mechanics)")
     parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
                         help="forward model of the check (default affine)")
     cut = parser.add_argument_group("the cut file")

@@ -25,6 +25,7 @@ __all__ = [
     "TUNE_SEGMENTS",
     "TUNE_STEP",
     "UNITS",
+    "WARM_UP_FACES",
 ]
 
 #: Width of the continuous boundary ribbon (paper: 1.5 mm).
@@ -39,6 +40,9 @@ FIT_SAMPLES = 801
 CHECK_SAMPLES = 10000
 #: Seed of those samples, so that a check is repeatable.
 CHECK_SEED = 0
+#: Targets of more faces than this are loaded while a second thread imports what the later
+#: steps need (``pipeline.warm_up``); smaller ones load too fast to hide the imports.
+WARM_UP_FACES = 300_000
 #: The tuned design (``--method tuned``): how many hat functions shape the ribbons' length
 #: factor, how many solves of the mechanics model Nelder-Mead may make, with how many
 #: chain segments and SLSQP iterations, its first step in each factor's log, and the points

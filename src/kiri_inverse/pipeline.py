@@ -25,13 +25,14 @@ import numpy.typing as npt
 
 from . import __version__
 from .check import Check, Surface, colour_map, compare, surface_distance
-from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, UNITS
+from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, UNITS, WARM_UP_FACES
 from .dxf import write_dxf, write_svg
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
 from .files import write_json, write_mesh
 from .forward import Predicted, forward
 from .load import Mesh, load_mesh, mesh_from_arrays
+from .isometric import map_isometric
 from .mapping import Precursor, map_eq4
 from .errors import DesignRuleError, OptionError
 from .geometry import widths
@@ -41,7 +42,7 @@ from .pattern import Pattern, make_pattern
 from .rules import Rules, check_rules
 from .sheet import Sheet, SheetOptions, make_sheet
 from .solid import open_surface
-from .tune import Tuned
+from .tune import Tuned, map_tuned
 
 __all__ = ["METHODS", "Design", "design", "predict"]
 
@@ -64,7 +65,8 @@ class Design:
     fit : ElasticaFit
         The elastica fitted to G.
     precursor : Precursor
-        Eq. 4: eta_x, eta_y, Gamma^P and eps_re.
+        eta_x, eta_y, Gamma^P and eps_re, by Eq. 4 or the method chosen (a ``Tuned``, with
+        its factors, for ``tuned``).
     pattern : Pattern
         The cut pattern (precursor boundary and cuts).
     sheet : Sheet
@@ -347,8 +349,8 @@ def design(
         How the precursor is found: the paper's Eq. 4 from one geodesic
         (:mod:`kiri_inverse.mapping`), every station's geodesic
         (:mod:`kiri_inverse.isometric`), or those ribbons' lengths tuned so that the
-        mechanics model's shape comes nearest the target (:mod:`kiri_inverse.tune`; about
-        a minute).
+        mechanics model's shape comes nearest the target (:mod:`kiri_inverse.tune`; ~30 s
+        on the shipped targets, and twice that with ``sheet_length``).
     model : {"affine", "mechanics"}
         The forward model of the check (:mod:`kiri_inverse.forward`,
         :mod:`kiri_inverse.mechanics`).
@@ -374,11 +376,12 @@ def design(
     sheet_options = sheet or SheetOptions(name=name)
     cut = (sheet_material, ribbon_width, boundary_width, rules.min_cut)
     clock = _Clock(progress)
-    # One helper thread: it imports the packages the later steps need while the target
+    # One helper thread: it imports the packages the later steps need while a large target
     # loads (numpy lets go of the GIL), then makes the target's half of the check ready
     # while the geodesic is traced (so does the k-d tree).
     with ThreadPoolExecutor(max_workers=1) as pool:
-        pool.submit(warm_up)
+        if _face_count(target) > WARM_UP_FACES:
+            pool.submit(warm_up)
         with clock("load"):
             mesh = _as_mesh(target, units, scale, strict)
         with clock("open"):
@@ -387,7 +390,9 @@ def design(
             if not (np.isfinite(sheet_length) and sheet_length > 0):
                 raise OptionError(f"--length: must be a positive length in mm, not {sheet_length}")
             with clock("size"):
-                # Eq. 4 is scale-free: find eta_x at this scale, then design at the scale asked for.
+                # The designs are scale-free (Eq. 4 and the isometric one exactly, the tuned one
+                # but for its ribbons' fixed pitch): find eta_x at this scale, then design at
+                # the scale asked for.
                 first = orient(mesh, stretch_axis, force=force)
                 fit = fit_elastica(extract(first, None).geodesic)
                 eta_x = _precursor(method, first, first.boundary, fit, cut).eta_x
@@ -404,8 +409,10 @@ def design(
         with clock("fit"):
             fit = fit_elastica(curves.geodesic)
         with clock("map"):
+            # Only the tuned design measures distances to the target here: the others do
+            # not wait for its half of the check.
             precursor = _precursor(method, oriented, curves.boundary, fit, cut,
-                                   on_target.result() if check else None)
+                                   on_target.result() if check and method == "tuned" else None)
         with clock("pattern"):
             pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
         with clock("sheet"):
@@ -457,13 +464,28 @@ def predict(pattern: Pattern, eps: float, model: str = "affine", sheet_material:
     return forward(pattern.boundary, pattern.stations, eps, centre=pattern.centre)
 
 
+def _face_count(target: TargetLike) -> int:
+    """About how many faces ``target`` has, before it is read (a file: its size over a
+    binary STL's 50 bytes a face; 0 if it cannot be told)."""
+    if isinstance(target, str | os.PathLike):
+        try:
+            return os.path.getsize(target) // 50
+        except OSError:
+            return 0
+    faces = target[1] if isinstance(target, tuple) else getattr(target, "faces", ())
+    return len(faces) if hasattr(faces, "__len__") else 0
+
+
 def warm_up() -> None:
     """Import the packages that the steps after the load need (scipy's special functions,
     sparse graphs and k-d trees, potpourri3d, and ezdxf for the DXF).
 
-    :func:`design` runs this on its helper thread while the target loads: the modules
-    that need these import them where they are used, so that importing the package is
-    quick and the ~0.4 s of imports overlap the load instead of preceding it.
+    :func:`design` runs this on its helper thread while a target of over
+    ``WARM_UP_FACES`` faces loads: the modules that need these import them where they
+    are used, so that importing the package is quick and the ~0.4 s of imports overlap
+    the load instead of preceding it. Below that the load is too short to hide them
+    (the two threads then take turns at the GIL, which costs more than it saves: measured
+    here, 10^4 to 10^5 faces 0.05-0.1 s slower with it, 10^6 faces 0.2-0.3 s faster).
     """
     # In the order the steps need them: the load's components, the geodesic, the fit, the DXF.
     import scipy.sparse.csgraph
@@ -479,12 +501,8 @@ def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], f
     those tuned under the mechanics model for the sheet ``cut`` (material, ribbon and
     boundary widths, shortest cut) against the target's ``surface`` (made if not given)."""
     if method == "isometric":
-        from .isometric import map_isometric
-
         return map_isometric(target)
     if method == "tuned":
-        from .tune import map_tuned
-
         return map_tuned(target, *cut, surface=surface)
     return map_eq4(boundary, fit.length, fit.chord)
 
