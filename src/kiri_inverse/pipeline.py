@@ -324,7 +324,10 @@ def design(
         Extra factor on the target's coordinates (after ``units``).
     sheet_length : float, optional
         Scale the whole design so that the flat sheet is this long along the
-        stretch axis (mm); ``station`` is then taken at the final scale.
+        stretch axis (mm); ``station`` is then taken at the final scale. Exact for
+        ``eq4`` and ``isometric``; for ``tuned`` to about 1 % (it is tuned at the first
+        scale to find the factor, then again at the final one, and lands on a slightly
+        different optimum there: the vase at 100 mm came out 101.05 mm).
     stretch_axis : (3,) float, optional
         Stretch direction in the target's coordinates; default its principal axis.
     cut_plane : (3,) float, optional

@@ -20,7 +20,7 @@ LABELS = {
     "orient": "finding the frame",
     "extract": "tracing the geodesic",
     "fit": "fitting the elastica",
-    "map": "mapping (Eq. 4)",
+    "map": "finding the precursor",
     "pattern": "laying out the cuts",
     "sheet": "checking the design rules",
     "forward": "predicting the shape",
