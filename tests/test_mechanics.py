@@ -211,6 +211,29 @@ def test_the_check_can_run_the_mechanics_model():
     assert result.check.to_predicted_rms < 0.05 * result.check.length
 
 
+def test_ribbon_strain_follows_the_mechanics_model_of_the_check():
+    import kiri_inverse as ki
+    from scipy.special import ellipk
+
+    from .conftest import ROOT
+
+    result = ki.design(ROOT / "targets" / "droplet.stl", model="mechanics")
+    shape = result.predicted
+    # Each ribbon's own k under the model: t/2 times its peak curvature 4 k K(k^2) / L.
+    strains = 0.5 * PET.thickness * 4.0 * shape.moduli * ellipk(shape.moduli**2) / shape.lengths
+    worst = int(np.argmax(strains))
+    assert result.strain.worst == pytest.approx(strains[worst], rel=1e-12)
+    assert result.strain.worst_length == pytest.approx(shape.lengths[worst], rel=1e-12)
+    dxf_stations = result.pattern.stations + result.sheet.offset[0]
+    assert np.min(np.abs(dxf_stations - result.strain.worst_station)) < 1e-9
+    # The design's own estimate (G's k for every ribbon, its worst in the shortest) differs.
+    from kiri_inverse.geometry import widths
+
+    affine = ki.design(ROOT / "targets" / "droplet.stl", check=False).strain
+    assert affine.worst_length == pytest.approx(widths(result.pattern.boundary, result.pattern.stations).min())
+    assert abs(affine.worst - result.strain.worst) > 1e-3
+
+
 def test_the_chain_starts_on_the_axis_at_straight_end_edges():
     # A square's and a biconcave sheet's end edges are straight and upright: the chain must
     # start at their middles, on the axis, where the tabs pull (not at a corner).

@@ -3,8 +3,9 @@
 Each ribbon of flat length ``L`` buckles into the elastica of modulus ``k``; its peak
 curvature is ``kappa_max = 4 k K(k^2) / L`` (at its midpoint), so the peak bending
 strain at the sheet's surface is ``t kappa_max / 2`` (MODEL.md section 2): linear in
-the thickness ``t`` and largest in the shortest ribbon, since in the affine model all
-ribbons share ``k``.
+the thickness ``t`` and, where all ribbons share ``k`` (the design's elastica, the affine
+model), largest in the shortest ribbon. Under the mechanics model each ribbon has its
+own ``k`` and the worst can be any.
 
 The presets are typical values for common laser-cut sheets, to be checked against
 the data sheet of the sheet at hand; ``PET`` is the paper's (127 um, E = 3.5 GPa,
@@ -92,7 +93,7 @@ class RibbonStrain:
     Attributes
     ----------
     worst : float
-        In the shortest ribbon (a fraction).
+        In the ribbon that bends most (a fraction): the shortest where all share ``k``.
     worst_station : float
         x of that ribbon in the sheet (mm, DXF frame).
     worst_length : float
@@ -116,9 +117,10 @@ class RibbonStrain:
 
 
 def ribbon_strain(
-    lengths: npt.ArrayLike, stations: npt.ArrayLike, k: float, sheet: Material
+    lengths: npt.ArrayLike, stations: npt.ArrayLike, k: npt.ArrayLike, sheet: Material
 ) -> RibbonStrain:
-    """Peak bending strain ``t kappa_max / 2`` of ribbons of flat ``lengths`` at modulus ``k``."""
+    """Peak bending strain ``t kappa_max / 2`` of ribbons of flat ``lengths`` at modulus ``k``
+    (one for all, or each ribbon's)."""
     import numpy as np
 
     from .elastica import peak_curvature

@@ -74,7 +74,8 @@ class Design:
     material : Material
         The sheet material.
     strain : RibbonStrain
-        Peak bending strain in the ribbons at eps_re.
+        Peak bending strain in the ribbons at eps_re: each ribbon's own under the mechanics
+        model when the check runs it, else with the design's elastica (G's k) for all.
     rules : list of str
         The design rules the sheet was checked against.
     predicted : Predicted or None
@@ -214,7 +215,8 @@ class Design:
             f"clamps      {self.sheet.clamp_distance[0]:.2f} mm apart, stretched to "
             f"{self.sheet.clamp_distance[1]:.2f} mm",
             f"material    {self.material.name}: peak bending strain {100 * self.strain.worst:.2f} % "
-            f"in the shortest ribbon ({self.strain.worst_length:.1f} mm), "
+            f"in the {'most bent' if self.model == 'mechanics' and self.predicted is not None else 'shortest'} "
+            f"ribbon ({self.strain.worst_length:.1f} mm), "
             f"{100 * self.strain.widest:.2f} % in the longest; allowable "
             f"{100 * self.strain.allowable:.2f} %" + ("  ** EXCEEDED **" if self.strain.exceeded else ""),
         ]
@@ -423,19 +425,22 @@ def design(
             checked = check_rules(laid_out, rules)
             lengths = widths(pattern.boundary, pattern.stations)
             strain = ribbon_strain(lengths, pattern.stations + laid_out.offset[0], fit.k, sheet_material)
-            if strict_strain and strain.exceeded:
-                raise DesignRuleError(
-                    f"the shortest ribbon ({strain.worst_length:.1f} mm) bends to a peak strain of "
-                    f"{100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
-                    f"{sheet_material.name} (--strict)"
-                )
         predicted = result = None
         if check:
             with clock("forward"):
                 predicted = predict(pattern, precursor.eps_re, model, sheet_material)
+                if model == "mechanics":  # each ribbon bends by its own k there
+                    strain = ribbon_strain(predicted.lengths, predicted.stations + pattern.centre[0] + laid_out.offset[0],
+                                           predicted.moduli, sheet_material)
             with clock("check"):
                 on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
                 result = compare(on_predicted, predicted.backbone, on_target.result(), curves.backbone, oriented.length)
+        if strict_strain and strain.exceeded:
+            raise DesignRuleError(
+                f"a ribbon {strain.worst_length:.1f} mm long (at x = {strain.worst_station:.1f} mm in the DXF) bends "
+                f"to a peak strain of {100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
+                f"{sheet_material.name} (--strict)"
+            )
     return Design(
         target=oriented,
         curves=curves,
