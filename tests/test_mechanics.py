@@ -215,6 +215,8 @@ def test_ribbon_strain_follows_the_mechanics_model_of_the_check():
     import kiri_inverse as ki
     from scipy.special import ellipk
 
+    from kiri_inverse.geometry import widths
+
     from .conftest import ROOT
 
     result = ki.design(ROOT / "targets" / "droplet.stl", model="mechanics")
@@ -227,8 +229,6 @@ def test_ribbon_strain_follows_the_mechanics_model_of_the_check():
     dxf_stations = result.pattern.stations + result.sheet.offset[0]
     assert np.min(np.abs(dxf_stations - result.strain.worst_station)) < 1e-9
     # The design's own estimate (G's k for every ribbon, its worst in the shortest) differs.
-    from kiri_inverse.geometry import widths
-
     affine = ki.design(ROOT / "targets" / "droplet.stl", check=False).strain
     assert affine.worst_length == pytest.approx(widths(result.pattern.boundary, result.pattern.stations).min())
     assert abs(affine.worst - result.strain.worst) > 1e-3
@@ -301,6 +301,22 @@ def test_square_folds_its_end_edges_and_keeps_its_top_edge_nearly_straight():
     assert off_chord(top) < 0.03 * np.ptp(top[:, 0])
     k = solution.predicted.moduli
     assert np.ptp(k) < 0.15 * np.mean(k)
+
+
+def test_square_turns_cylindrical_as_its_boundary_ribbon_stiffens():
+    # K at C comes from the top edges' outward bow under the ribbons' push: not 0 with the
+    # paper's 1.5 mm boundary ribbon, and towards 0 as the ribbon widens (EI_b ~ b^3).
+    from kiri_inverse.curvature import analyse
+
+    normalized = []
+    for width in (1.5, 3.0):
+        pattern = make_pattern(precursor_outline("rectangle:60x60"), 1.5, width)
+        shape = solve(pattern.boundary, pattern.stations, 0.65, PET, 1.5, width).predicted
+        middle = len(shape.backbone) // 2
+        normalized.append(analyse(shape.vertices, shape.faces, shape.backbone[middle],
+                                  0.5 * np.ptp(shape.vertices[:, 0])).normalized_centre_gaussian)
+    assert normalized[0] == pytest.approx(-0.26, abs=0.02)
+    assert -0.04 < normalized[1] < 0.0
 
 
 def test_biconcave_sheet_buckles_from_its_end_ribbons_inwards():
