@@ -191,8 +191,8 @@ def test_tuned_design_is_nearer_its_target_under_the_mechanics_model_than_eq4_an
     from .conftest import ROOT
 
     checks = {method: ki.design(ROOT / "targets" / f"{name}.stl", method=method, model="mechanics")
-              for method in ("eq4", "isometric", "tuned")}
-    tuned = checks.pop("tuned")
+              for method in ("eq4", "isometric")}
+    tuned = ki.design(ROOT / "targets" / f"{name}.stl", method="tuned")  # checked under mechanics by default
     for other in checks.values():
         assert tuned.check.to_predicted_rms < other.check.to_predicted_rms
         assert tuned.check.to_target_rms < other.check.to_target_rms

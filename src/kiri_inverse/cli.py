@@ -160,9 +160,10 @@ def build_parser() -> argparse.ArgumentParser:
                         help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
                         "station's geodesic, the boundary's length kept locally; tuned: those ribbons' "
                         "lengths tuned so that the mechanics model's shape comes nearest the target "
-                        "(~30 s on the shipped targets; check it with --model mechanics)")
-    parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
-                        help="forward model of the check (default affine)")
+                        "(~30 s on the shipped targets)")
+    parser.add_argument("--model", choices=["affine", "mechanics"], default=None,
+                        help="forward model of the check (default: mechanics for --method tuned, "
+                        "the model it is tuned under; affine otherwise)")
     cut = parser.add_argument_group("the cut file")
     cut.add_argument("--svg", metavar="FILE.svg", help="also write the drawing as SVG (mm)")
     cut.add_argument(

@@ -303,7 +303,7 @@ def design(
     sheet_material: Material | None = None,
     strict_strain: bool = False,
     method: str = "eq4",
-    model: str = "affine",
+    model: str | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
@@ -356,9 +356,10 @@ def design(
         (:mod:`kiri_inverse.isometric`), or those ribbons' lengths tuned so that the
         mechanics model's shape comes nearest the target (:mod:`kiri_inverse.tune`; ~30 s
         on the shipped targets, and twice that with ``sheet_length``).
-    model : {"affine", "mechanics"}
+    model : {"affine", "mechanics"}, optional
         The forward model of the check (:mod:`kiri_inverse.forward`,
-        :mod:`kiri_inverse.mechanics`).
+        :mod:`kiri_inverse.mechanics`); default ``mechanics`` for the ``tuned`` method (the
+        model it was tuned under), ``affine`` for the others.
     progress : callable, optional
         Called with each step's name (``"load"``, ``"open"``, ``"orient"``,
         ``"extract"``, ``"fit"``, ``"map"``, ``"pattern"``, ``"forward"``, ``"check"``)
@@ -372,6 +373,8 @@ def design(
         ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_strain``
         bends too far).
     """
+    if model is None:
+        model = "mechanics" if method == "tuned" else "affine"
     if method not in METHODS or model not in ("affine", "mechanics"):
         raise OptionError(f"--method must be one of {', '.join(METHODS)} and --model affine or mechanics, "
                           f"not {method!r}, {model!r}")
