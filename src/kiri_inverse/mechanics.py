@@ -35,6 +35,7 @@ stations) and the surface is built as there.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cache
 
@@ -97,9 +98,13 @@ class _Chain:
         half of each segment beside it, a whole one at an end (its mirror image is the other)."""
         return np.concatenate([[self.steps[0]], 0.5 * (self.steps[:-1] + self.steps[1:]), [self.steps[-1]]])
 
+    def attachments(self, nodes: Array) -> Array:
+        """Where the ribbons hold a chain whose nodes are ``nodes`` (``(N + 1, d)`` -> ``(q, d)``)."""
+        w = self.weight.reshape((-1,) + (1,) * (nodes.ndim - 1))
+        return (1.0 - w) * nodes[self.node] + w * nodes[self.node + 1]
+
     def attachment_y(self, phi: Array) -> Array:
-        y = self.nodes(phi)[:, 1]
-        return (1.0 - self.weight) * y[self.node] + self.weight * y[self.node + 1]
+        return self.attachments(self.nodes(phi)[:, 1])
 
     def attachment_jacobian(self, phi: Array) -> Array:
         """d y_attachment / d phi, ``(q, N)``."""
@@ -140,10 +145,10 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     # Each ribbon is as long as its chord in the sheet, or as the flat chain's chord where the
     # chain's straight segments pass outside the curved boundary (by a few micrometres), so
     # that the flat sheet itself meets the chain's constraints.
-    rest = (1.0 - weight) * flat[node, 1] + weight * flat[node + 1, 1]
-    lengths = np.maximum(widths(loop, stations), 2.0 * rest)
-    return _Chain(flat=flat - flat[0], steps=steps, phi0=phi0, node=node, weight=weight,
-                  lengths=lengths, stations=np.asarray(stations, dtype=float), unbraced=unbraced)
+    chain = _Chain(flat=flat - flat[0], steps=steps, phi0=phi0, node=node, weight=weight,
+                   lengths=widths(loop, stations), stations=np.asarray(stations, dtype=float), unbraced=unbraced)
+    rest = chain.attachments(flat[:, 1])
+    return dataclasses.replace(chain, lengths=np.maximum(chain.lengths, 2.0 * rest))
 
 
 def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array) -> tuple[Array, Array]:
@@ -347,8 +352,8 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
              samples: int) -> Mechanics:
     nodes = chain.nodes(phi)
     nodes[:, 0] -= 0.5 * nodes[-1, 0]  # centred on the ends' middle
-    x_attach = (1 - chain.weight) * nodes[chain.node, 0] + chain.weight * nodes[chain.node + 1, 0]
-    chord = 2.0 * chain.attachment_y(phi)
+    held = chain.attachments(nodes)  # the ribbons' upper ends
+    x_attach, chord = held[:, 0], 2.0 * held[:, 1]
     ratio = np.minimum(chord / chain.lengths, 1.0)
     k = moduli_from_chord_ratios(ratio)
     u = chain.stations
@@ -366,13 +371,12 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
         tilts=np.arccos(cos_tilt), backbone=backbone, ribbons=rows, k=float(np.mean(k)),
         r=float(np.mean(ratio)), eps=float(eps), moduli=k,
     )
-    outer = [(1 - chain.weight[i]) * nodes[chain.node[i]] + chain.weight[i] * nodes[chain.node[i] + 1]
-             for i in (np.argmin(u), np.argmax(u))]
+    outer = held[[np.argmin(u), np.argmax(u)]]
     x, y = nodes[:, 0], nodes[:, 1]
     cross = np.flatnonzero((x[:-1] <= 0.0) & (x[1:] > 0.0))  # where the upper boundary passes x = 0
     j = cross[np.argmax(y[cross])]
     middle = y[j] + (y[j + 1] - y[j]) * (0.0 - x[j]) / (x[j + 1] - x[j])
-    sag = middle - np.interp(0.0, [outer[0][0], outer[1][0]], [outer[0][1], outer[1][1]])
+    sag = middle - np.interp(0.0, outer[:, 0], outer[:, 1])
     return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi,
                      sag=float(sag))
 

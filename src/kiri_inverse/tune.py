@@ -65,7 +65,7 @@ class Tuned(Precursor):
         The RMS distance (both ways, over the target's length) of the model's shape from
         the target, for the isometric precursor and for the tuned one.
     evaluations : int
-        How many times the model was solved.
+        How many precursors the model was solved for.
     """
 
     stations: Array
@@ -143,12 +143,17 @@ def map_tuned(
     def precursor(a: Array) -> Precursor:
         return precursor_from_lengths(measured, measured.lengths * np.exp(a @ hats))
 
+    solved: dict[bytes, float] = {}  # Nelder-Mead asks for its start again: each point is solved once
+
     def distance(a: Array) -> float:
-        try:
-            return tuned_distance(precursor(a), surface, points, target.length, sheet, ribbon_width,
-                                  boundary_width, min_cut, segments)
-        except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
-            return np.inf
+        key = np.asarray(a, dtype=float).tobytes()
+        if key not in solved:
+            try:
+                solved[key] = tuned_distance(precursor(a), surface, points, target.length, sheet, ribbon_width,
+                                             boundary_width, min_cut, segments)
+            except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
+                solved[key] = np.inf
+        return solved[key]
 
     start = np.zeros(bumps)
     start_distance = distance(start)
@@ -168,5 +173,5 @@ def map_tuned(
         factors=np.exp(best @ hats),
         start_distance=start_distance,
         distance=float(min(result.fun, start_distance)),
-        evaluations=int(result.nfev) + 1,
+        evaluations=len(solved),
     )
