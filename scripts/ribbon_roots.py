@@ -81,9 +81,8 @@ def main(length: float = 60.0, ratio: float = 0.76, segments: int = 40) -> None:
     print(f"ribbon {length:g} mm, chord ratio {ratio:g} (k = {k:.4f}), {segments} segments")  # noqa: T201
     print(f"energy at delta = 0: rod {flat.fun:.6g} N mm, elastica {elastica:.6g} N mm "  # noqa: T201
           f"({100 * (flat.fun / elastica - 1):+.3f} %), ends off by {np.abs(ends(flat.x)).max():.1e} mm")
-    # The linear compliance about z: the tangent makes theta with y, cos(theta) = 1 - 2 k^2 sn^2.
-    theta = np.arctan2(np.diff(w), np.diff(y))
-    compliance = step * np.sum(np.sin(theta) ** 2 / stiff[2] + np.cos(theta) ** 2 / stiff[1])
+    # The linear compliance about z, the elastica's tangent at ``angle`` from y.
+    compliance = step * np.sum(np.sin(angle) ** 2 / stiff[2] + np.cos(angle) ** 2 / stiff[1])
     for delta in (0.01, 0.02):
         turned = relax(delta, flat.x)
         print(f"delta {delta:g} rad: S = {(turned.fun - flat.fun) / delta**2:.4g} N mm/rad^2 "  # noqa: T201
