@@ -96,6 +96,34 @@ def test_solution_satisfies_the_constraints_and_does_not_depend_on_the_start(cir
     assert np.all(chord <= first.predicted.lengths + 1e-8)
 
 
+@pytest.mark.parametrize(("outline", "eps", "width"), [
+    ("rectangle:60x60", 0.1, 1.5),  # 7 ribbons still taut
+    ("biconcave:40x60:22", 0.15, 0.75),  # 23 taut
+])
+def test_barely_buckled_sheets_do_not_depend_on_the_start(outline, eps, width):
+    pattern = make_pattern(precursor_outline(outline), width, width)
+    first = solve(pattern.boundary, pattern.stations, eps, PET, width, width, segments=80)
+    rng = np.random.default_rng(5)
+    for _ in range(2):  # smooth perturbations of up to 0.1 rad of every direction
+        smooth = np.convolve(rng.normal(size=100), np.ones(21), mode="valid")[:80]
+        other = solve(pattern.boundary, pattern.stations, eps, PET, width, width, segments=80,
+                      start=first.phi + 0.1 * smooth / np.abs(smooth).max())
+        assert other.energy == pytest.approx(first.energy, rel=1e-5)
+        np.testing.assert_allclose(other.boundary, first.boundary, atol=1e-3)
+        assert other.taut == first.taut
+
+
+def test_a_start_that_settles_with_a_joint_turned_past_pi_is_not_kept(circle):
+    # From this far start SLSQP converges with one joint turned by 4.76 rad (18 times the
+    # energy): its segments would have passed through each other; the affine start's
+    # solution is kept instead.
+    first = solve(circle.boundary, circle.stations, 0.05, PET, 1.5, 1.5, segments=120)
+    far = 0.6 * first.phi + 0.2 * np.sin(np.linspace(0, np.pi, 120))
+    other = solve(circle.boundary, circle.stations, 0.05, PET, 1.5, 1.5, segments=120, start=far)
+    assert other.energy == pytest.approx(first.energy, rel=1e-6)
+    assert np.abs(np.diff(other.phi)).max() < 0.1
+
+
 def test_circle_turns_into_an_oval_along_x_unlike_the_affine_ellipse(circle):
     solution = solve(circle.boundary, circle.stations, 0.3, PET, 1.5, 1.5, segments=80)
     width, height = np.ptp(solution.boundary, axis=0)

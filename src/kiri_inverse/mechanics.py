@@ -247,13 +247,15 @@ def solve(
     ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start``, the
     chain's directions to start from, defaults to the affine model's boundary.
     ``iterations`` bounds SLSQP's; a solution that meets the constraints (to 1e-6 mm) when
-    they run out is kept.
+    they run out is kept. A given start whose solution does not converge, turns a joint by
+    more than pi or crosses itself is solved again from the affine start.
 
     Raises
     ------
     InfeasibleError
         When ``eps`` is not positive, the chain cannot reach the ends' separation, or the
-        minimization fails.
+        minimization fails or ends with the boundary turned past pi at a joint or crossing
+        itself.
     """
     boundary = np.asarray(boundary, dtype=float)
     centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
@@ -274,7 +276,7 @@ def solve(
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
     stiffness = (boundary_stiffness, ribbon_stiffness, lateral_stiffness(sheet, boundary_width))
     # The affine model's boundary (as long as the chain), cut again into the chain's equal
-    # segments: the default start, and the fallback when a given start does not converge.
+    # segments: the default start, and the fallback for a given start that fails (below).
     r = max(1e-3, _affine_r(chain, target))
     affine = chain.flat * [target / span, r]
     arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(affine, axis=0), axis=1))])
@@ -317,17 +319,29 @@ def solve(
     def violation(phi: Array) -> float:
         return float(max(np.abs(stretch(phi)).max(), max(0.0, -slack(phi).min())))
 
+    def crossed(phi: Array) -> bool:
+        # A capped joint costs only M_cr per radian, so a start far from the solution can
+        # settle with a joint turned by more than pi (a circle at 0.05 did, by 4.76 rad at
+        # 18 times the energy: its segments would have passed through each other), or with
+        # the chain crossing itself. No sheet takes either.
+        from shapely.geometry import LineString
+
+        turn = np.concatenate([np.diff(phi) - np.diff(chain.phi0), 2.0 * (phi - chain.phi0)[[0, -1]]])
+        return bool(np.abs(turn).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
+
     result = run(affine_start if start is None else start)
-    if start is not None and not result.success:
-        # Not converged from the given start: try the affine one, keep the better outcome
-        # (converged first, then the lower energy).
+    if start is not None and (not result.success or crossed(result.x)):
+        # Not converged from the given start, or looped: try the affine one, keep the better
+        # outcome (converged and not crossing itself first, then the lower energy).
         other = run(affine_start)
-        result = min((result, other), key=lambda r: (not r.success, violation(r.x) > 1e-6,
+        result = min((result, other), key=lambda r: (not r.success, violation(r.x) > 1e-6, crossed(r.x),
                                                      energy_terms(r.x, chain, *stiffness)[0]))
     phi = result.x
     error = violation(phi)
     if not result.success and error > 1e-6:
         raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
+    if crossed(phi):
+        raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
     energy, _ = energy_terms(phi, chain, *stiffness)
     return _surface(chain, phi, eps, energy, error, loop, samples)
 
