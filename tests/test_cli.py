@@ -120,7 +120,7 @@ def _bad_inputs(tmp_path):
         ([str(pieces), "--strict"], 6, "pieces.stl: the mesh is in 2 separate pieces"),
         ([str(skew)], 6, "skew.stl: the target is not mirror-symmetric about its xz plane"),
         ([DROPLET, "--report", str(existing), "--no-clobber"], 5, "exists already (--no-clobber)"),
-        ([DROPLET, "--scale", "-2"], 2, "--scale: must be a positive length"),
+        ([DROPLET, "--scale", "-2"], 2, "--scale: must be a positive number, not -2"),
         ([DROPLET, "--length", "0"], 2, "--length: must be a positive length"),
         ([DROPLET, "--cut-plane", "q"], 2, "--cut-plane: 'q' is not an axis"),
         ([str(flat)], 4, "no longer than its chord"),

@@ -40,6 +40,14 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
+def _positive(text: str) -> float:
+    """A positive number without a unit (a factor, a strain)."""
+    value = _number(text)
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be a positive number, not {text}")
+    return value
+
+
 def _length(text: str) -> float:
     value = _number(text)
     if not (math.isfinite(value) and value > 0):
@@ -128,7 +136,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--units", choices=list(UNITS), default="mm", help="unit of the target file (default mm)"
     )
     parser.add_argument(
-        "--scale", type=_length, default=1.0, metavar="F", help="multiply the target's size by F"
+        "--scale", type=_positive, default=1.0, metavar="F", help="multiply the target's size by F"
     )
     parser.add_argument(
         "--length",
@@ -189,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     rules.add_argument("--material", choices=list(MATERIALS), default="pet",
                        help="sheet material (default pet: PET 127 um, the paper's)")
     rules.add_argument("--thickness", type=_length, metavar="MM", help="sheet thickness (default: the material's)")
-    rules.add_argument("--allowable-strain", type=_length, metavar="F",
+    rules.add_argument("--allowable-strain", type=_positive, metavar="F",
                        help="largest bending strain allowed, a fraction (default: the material's)")
     _add_common(parser)
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
@@ -301,7 +309,7 @@ def build_forward_parser() -> argparse.ArgumentParser:
         "(.json, see examples/).",
     )
     parser.add_argument("precursor", metavar="PRECURSOR")
-    parser.add_argument("--strain", type=_length, metavar="EPS",
+    parser.add_argument("--strain", type=_positive, metavar="EPS",
                         help="the uniaxial strain (required, but for a layout that gives one)")
     parser.add_argument("--pop", metavar="SIGNS", help="for a primitive or DXF: which way each ribbon pops, "
                         "+ (up) or -, repeated along the ribbons (default: all +)")
@@ -375,7 +383,7 @@ def _range(text: str) -> list[float]:
 
 
 def _strains(text: str) -> list[float]:
-    values = [_length(part) for part in text.split(",") if part.strip()]
+    values = [_positive(part) for part in text.split(",") if part.strip()]
     if not values:
         raise argparse.ArgumentTypeError("give at least one strain, e.g. 0.1,0.3,0.5")
     return values
