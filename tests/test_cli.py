@@ -132,6 +132,7 @@ def _bad_inputs(tmp_path):
         ([DROPLET, "--units", "ft"], 2, "--units"),
         ([DROPLET, "--boundary-width", "40"], 4, "leaves no room"),
         ([DROPLET, "--predicted", str(tmp_path / "p.obj")], 2, "--predicted:"),
+        ([DROPLET, "--no-check", "--model", "mechanics"], 2, "--model needs the forward check; drop --no-check"),
     ]
 
 

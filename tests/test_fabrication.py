@@ -210,6 +210,8 @@ def test_spheroid_peak_strain_matches_the_paper():
     # Linear in the thickness; the shortest ribbon is the worst.
     thick = ki.design(ROOT / "targets" / "spheroid.stl", check=False, sheet_material=material("pet", 0.254))
     assert thick.strain.widest == pytest.approx(2 * result.strain.widest, rel=1e-9)
+    # Named with the thickness it has, not the preset's.
+    assert thick.material.name == "PET 0.254 mm (--thickness)" and material("pet", 0.127).name == material().name
     assert result.strain.worst >= result.strain.widest
     assert result.strain.worst_length == pytest.approx(
         np.min(np.subtract(*ki.geometry.chords(result.pattern.boundary, result.pattern.stations)[::-1]))

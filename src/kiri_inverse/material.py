@@ -59,6 +59,9 @@ MATERIALS = {
     "cardstock": Material("cardstock 300 g/m2, 0.35 mm", 0.350, 4.0, 0.30, 0.008),
     "spring-steel": Material("spring steel 100 um", 0.100, 200.0, 0.30, 0.004),
 }
+#: What each preset is made of, named with a thickness that ``--thickness`` overrides.
+_KINDS = {"pet": "PET", "pet-250": "PET", "polyimide": "polyimide (Kapton)", "polypropylene": "polypropylene",
+          "cardstock": "cardstock 300 g/m2", "spring-steel": "spring steel"}
 
 
 def material(
@@ -77,8 +80,9 @@ def material(
     for option, value in (("--thickness", thickness), ("--allowable-strain", allowable_strain)):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise OptionError(f"{option}: must be a positive number, not {value}")
+    overridden = thickness is not None and float(thickness) != preset.thickness
     return Material(
-        name=preset.name,
+        name=f"{_KINDS[name]} {float(thickness):g} mm (--thickness)" if overridden else preset.name,
         thickness=preset.thickness if thickness is None else float(thickness),
         young_modulus=preset.young_modulus,
         poisson_ratio=preset.poisson_ratio,
