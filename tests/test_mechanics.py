@@ -98,7 +98,7 @@ def test_solution_satisfies_the_constraints_and_does_not_depend_on_the_start(cir
 
 @pytest.mark.parametrize(("outline", "eps", "width"), [
     ("rectangle:60x60", 0.1, 1.5),  # 7 ribbons still taut
-    ("biconcave:40x60:22", 0.15, 0.75),  # 23 taut
+    ("biconcave:40x60:22", 0.15, 0.75),  # 19 taut (at 80 segments)
 ])
 def test_barely_buckled_sheets_do_not_depend_on_the_start(outline, eps, width):
     pattern = make_pattern(precursor_outline(outline), width, width)

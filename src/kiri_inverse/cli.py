@@ -304,9 +304,9 @@ def build_forward_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=f"{PROG} forward",
         description="Predict the shape a precursor takes when stretched by a strain (the affine "
-        "model, or with --model mechanics the mechanics one), with its curvature. PRECURSOR is a DXF written by kiri-inverse, a primitive: "
-        "circle:D, ellipse:WxH, rectangle:WxH, biconcave:WxH:R (mm), or a combinatorial layout "
-        "(.json, see examples/).",
+        "model, or with --model mechanics the mechanics one), with its curvature. PRECURSOR is a "
+        "DXF written by kiri-inverse, a primitive: circle:D, ellipse:WxH, rectangle:WxH, "
+        "biconcave:WxH:R (mm), or a combinatorial layout (.json, see examples/).",
     )
     parser.add_argument("precursor", metavar="PRECURSOR")
     parser.add_argument("--strain", type=_positive, metavar="EPS",

@@ -332,9 +332,10 @@ def solve(
     result = run(affine_start if start is None else start)
     if start is not None and (not result.success or crossed(result.x)):
         # Not converged from the given start, or looped: try the affine one, keep the better
-        # outcome (converged and not crossing itself first, then the lower energy).
+        # outcome (one that meets the constraints and does not cross itself first, then a
+        # converged one, then the lower energy).
         other = run(affine_start)
-        result = min((result, other), key=lambda r: (not r.success, violation(r.x) > 1e-6, crossed(r.x),
+        result = min((result, other), key=lambda r: (violation(r.x) > 1e-6 or crossed(r.x), not r.success,
                                                      energy_terms(r.x, chain, *stiffness)[0]))
     phi = result.x
     error = violation(phi)
