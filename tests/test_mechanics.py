@@ -237,6 +237,11 @@ def test_the_check_can_run_the_mechanics_model():
     result = ki.design(ROOT / "targets" / "spheroid.stl", model="mechanics")
     assert result.report()["check"]["model"] == "mechanics"
     assert result.check.to_predicted_rms < 0.05 * result.check.length
+    # A model for a check that does not run is refused, not ignored.
+    from kiri_inverse.errors import OptionError
+
+    with pytest.raises(OptionError, match="--model needs the forward check"):
+        ki.design(ROOT / "targets" / "spheroid.stl", model="mechanics", check=False)
 
 
 def test_ribbon_strain_follows_the_mechanics_model_of_the_check():

@@ -235,8 +235,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.predicted is not None:
         if Path(args.predicted).suffix.lower() not in MESH_FORMATS:
             raise OptionError(f"--predicted: {args.predicted} must end in {' or '.join(MESH_FORMATS)}")
-    for given, option in ((args.predicted, "--predicted"), (args.preview, "--preview"), (args.model, "--model")):
-        if given is not None and args.no_check:
+    for path, option in ((args.predicted, "--predicted"), (args.preview, "--preview")):
+        if path is not None and args.no_check:
             raise OptionError(f"{option} needs the forward check; drop --no-check")
     if args.svg is not None and Path(args.svg).suffix.lower() != ".svg":
         raise OptionError(f"--svg: {args.svg} must end in .svg")

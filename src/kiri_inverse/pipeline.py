@@ -359,7 +359,7 @@ def design(
     model : {"affine", "mechanics"}, optional
         The forward model of the check (:mod:`kiri_inverse.forward`,
         :mod:`kiri_inverse.mechanics`); default ``mechanics`` for the ``tuned`` method (the
-        model it was tuned under), ``affine`` for the others.
+        model it was tuned under), ``affine`` for the others. Not with ``check=False``.
     progress : callable, optional
         Called with each step's name (``"load"``, ``"open"``, ``"orient"``,
         ``"extract"``, ``"fit"``, ``"map"``, ``"pattern"``, ``"forward"``, ``"check"``)
@@ -373,6 +373,8 @@ def design(
         ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_strain``
         bends too far).
     """
+    if model is not None and not check:
+        raise OptionError("--model needs the forward check; drop --no-check")
     if model is None:
         model = "mechanics" if method == "tuned" else "affine"
     if method not in METHODS or model not in ("affine", "mechanics"):
