@@ -15,6 +15,7 @@ __all__ = [
     "FIT_SAMPLES",
     "RIBBON_SAMPLES",
     "RIBBON_WIDTH",
+    "SMALL_TARGET",
     "ROUNDNESS",
     "SYMMETRY_TOLERANCE",
     "TUNE_BUMPS",
@@ -32,6 +33,9 @@ __all__ = [
 BOUNDARY_WIDTH = 1.5
 #: Pitch of the parallel cuts, i.e. the width of one discrete ribbon (paper: 1.5 mm).
 RIBBON_WIDTH = 1.5
+#: A target shorter than this (mm, as read) whose sheet cannot be laid out is asked about its
+#: unit: most often a file in inches or metres read as millimetres.
+SMALL_TARGET = 20.0
 #: Samples along each ribbon of a predicted surface.
 RIBBON_SAMPLES = 33
 #: Samples along the elastica when a geodesic is fitted.

@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 from . import __version__
 from .check import Check, Surface, colour_map, compare, surface_distance
-from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, UNITS, WARM_UP_FACES
+from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, SMALL_TARGET, UNITS, WARM_UP_FACES
 from .dxf import write_dxf, write_svg
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
@@ -34,7 +34,7 @@ from .forward import Predicted, forward
 from .load import Mesh, load_mesh, mesh_from_arrays
 from .isometric import map_isometric
 from .mapping import Precursor, map_eq4
-from .errors import DesignRuleError, OptionError
+from .errors import DesignRuleError, InfeasibleError, OptionError
 from .geometry import widths
 from .orient import Target, orient
 from .material import Material, RibbonStrain, material, ribbon_strain
@@ -424,7 +424,14 @@ def design(
             precursor = _precursor(method, oriented, curves.boundary, fit, cut,
                                    on_target.result() if check and method == "tuned" else None)
         with clock("pattern"):
-            pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
+            try:
+                pattern = make_pattern(precursor.boundary, ribbon_width, boundary_width, rules.min_cut)
+            except InfeasibleError as error:
+                if oriented.length >= SMALL_TARGET:
+                    raise
+                # Most often a file in inches or metres read as millimetres.
+                raise InfeasibleError(f"{error}; the target is {oriented.length:.3g} mm long as read "
+                                      f"(--units {units}, --scale {scale:g}): is its unit right?") from None
         with clock("sheet"):
             laid_out = make_sheet(pattern, precursor.eps_re, sheet_options)
             checked = check_rules(laid_out, rules)
