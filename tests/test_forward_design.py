@@ -60,7 +60,8 @@ def test_strain_past_the_limit_is_refused_with_the_limit(capsys, tmp_path):
     assert main(["forward", "hexagon:3", "--strain", "0.3", "-o", str(tmp_path / "s.stl")]) == 2
     capsys.readouterr()
     assert main(["forward", "circle:60", "--strain", "-1", "-o", str(tmp_path / "s.stl")]) == 2
-    assert "--strain: must be a positive number, not -1" in capsys.readouterr().err  # a strain, no length
+    err = capsys.readouterr().err
+    assert "--strain: must be a positive number, not -1 (see kiri-inverse forward --help)" in err  # a strain, no length
     assert not list(tmp_path.iterdir())
 
 
