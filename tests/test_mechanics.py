@@ -141,9 +141,27 @@ def test_force_grows_with_strain_for_the_circle(circle):
     assert np.all(np.diff(curve.energy) > 0)
 
 
+@pytest.mark.parametrize(("outline", "eps", "width"), [
+    ("circle:60", 0.3, 1.5),
+    ("rectangle:60x60", 0.1, 1.5),  # with taut ribbons, whose constraints hold
+    ("biconcave:40x60:22", 1.5, 0.75),
+])
+def test_reaction_force_is_the_energys_derivative_by_the_clamps_separation(outline, eps, width):
+    pattern = make_pattern(precursor_outline(outline), width, width)
+    span = np.ptp(pattern.boundary[:, 0])
+    solution = solve(pattern.boundary, pattern.stations, eps, PET, width, width, segments=80)
+    h = 2e-3
+    below, above = (solve(pattern.boundary, pattern.stations, e, PET, width, width, segments=80, start=solution.phi)
+                    for e in (eps - h, eps + h))
+    assert solution.force == pytest.approx((above.energy - below.energy) / (2 * h * span), rel=5e-4)
+
+
 def test_forward_command_runs_the_mechanics_model():
     result = forward_design("circle:60", 0.3, model="mechanics")
     assert result.model == "mechanics" and result.report()["model"] == "mechanics"
+    # The pull the clamps need, reported (0.2755 N at the default 160 segments, 0.2741 at 120).
+    assert result.report()["force_n"] == pytest.approx(0.274, abs=0.01) and "N between the clamps" in result.summary()
+    assert forward_design("circle:60", 0.3).report()["force_n"] is None
     assert result.curvature.centre_gaussian > 0
     assert result.curvature.gauss_bonnet == pytest.approx(2 * np.pi, rel=0.01)
     k = result.report()["ribbon_k"]

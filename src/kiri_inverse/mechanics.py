@@ -28,7 +28,9 @@ Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stif
 The two ends are pulled apart to ``(1 + eps)`` times the precursor's length; the
 energy is minimized (SLSQP, analytic gradients) under that, the ends staying on the
 axis and ``c <= L``. The reaction force is the derivative of the minimum energy with
-respect to the ends' separation. The ribbons then take their own ``k``, rise and tilt
+respect to the ends' separation: the stretch constraint's Lagrange multiplier, found by
+least squares from the energy's gradient and those of the constraints that hold at the
+solution (it matches central differences of the energy to 1e-4). The ribbons then take their own ``k``, rise and tilt
 (the tilt from the geodesic condition of :mod:`kiri_inverse.forward`, on the solved
 stations) and the surface is built as there.
 """
@@ -215,6 +217,9 @@ class Mechanics:
         How far the upper boundary's middle (x = 0) lies off the straight line through the
         outer ribbons' attachments (mm): negative where the edge between them is concave
         (bows towards the axis), 0 where it is straight.
+    force : float
+        The reaction between the clamps (N): the derivative of the minimum energy with
+        respect to the ends' separation, the stretch constraint's Lagrange multiplier.
     """
 
     predicted: Predicted
@@ -223,6 +228,7 @@ class Mechanics:
     constraint_error: float
     phi: Array
     sag: float
+    force: float
 
     @property
     def taut(self) -> int:
@@ -343,8 +349,13 @@ def solve(
         raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
     if crossed(phi):
         raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
-    energy, _ = energy_terms(phi, chain, *stiffness)
-    return _surface(chain, phi, eps, energy, error, loop, samples)
+    energy, gradient = energy_terms(phi, chain, *stiffness)
+    # The reaction between the clamps, dU/d(separation), is the stretch constraint's
+    # multiplier: at the minimum the energy's gradient is a combination of the gradients of
+    # the constraints that hold (the stretch, the taut ribbons, nodes on the axis).
+    holding = np.vstack([stretch_jacobian(phi), slack_jacobian(phi)[slack(phi) < 1e-7]])
+    multipliers = np.linalg.lstsq(holding.T, gradient, rcond=None)[0]
+    return _surface(chain, phi, eps, energy, error, loop, samples, force=float(multipliers[0]))
 
 
 def lateral_stiffness(sheet: Material, width: float) -> float:
@@ -364,7 +375,7 @@ def _affine_r(chain: _Chain, target: float) -> float:
 
 
 def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float, loop: Array,
-             samples: int) -> Mechanics:
+             samples: int, force: float) -> Mechanics:
     nodes = chain.nodes(phi)
     nodes[:, 0] -= 0.5 * nodes[-1, 0]  # centred on the ends' middle
     held = chain.attachments(nodes)  # the ribbons' upper ends
@@ -393,15 +404,15 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
     middle = y[j] + (y[j + 1] - y[j]) * (0.0 - x[j]) / (x[j + 1] - x[j])
     sag = middle - np.interp(0.0, outer[:, 0], outer[:, 1])
     return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi,
-                     sag=float(sag))
+                     sag=float(sag), force=force)
 
 
 @dataclass(frozen=True)
 class ForceCurve:
     """Reaction force against strain: the derivative of the minimum energy with respect to
-    the ends' separation (N), by central differences over the strains; how many ribbons
-    are still taut (flat) at each strain, which shows the order they buckle in; and the
-    upper edge's sag (:attr:`Mechanics.sag`, mm)."""
+    the ends' separation (N, :attr:`Mechanics.force`); how many ribbons are still taut
+    (flat) at each strain, which shows the order they buckle in; and the upper edge's sag
+    (:attr:`Mechanics.sag`, mm)."""
 
     strain: Array
     energy: Array
@@ -421,14 +432,12 @@ def force_curve(
 ) -> ForceCurve:
     """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
     strains = np.asarray(strains, dtype=float)
-    span = float(np.ptp(np.asarray(boundary)[:, 0]))
     solutions, start = [], None
     for eps in strains:
         solutions.append(solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start))
         start = solutions[-1].phi
-    energy = np.array([solution.energy for solution in solutions])
-    force = np.gradient(energy, strains * span) if len(strains) > 1 else np.zeros(1)
-    return ForceCurve(strain=strains, energy=energy, force=force, taut=np.array([m.taut for m in solutions]),
+    return ForceCurve(strain=strains, energy=np.array([m.energy for m in solutions]),
+                      force=np.array([m.force for m in solutions]), taut=np.array([m.taut for m in solutions]),
                       sag=np.array([m.sag for m in solutions]))
 
 
