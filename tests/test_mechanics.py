@@ -153,7 +153,7 @@ def test_reaction_force_is_the_energys_derivative_by_the_clamps_separation(outli
     h = 2e-3
     below, above = (solve(pattern.boundary, pattern.stations, e, PET, width, width, segments=80, start=solution.phi)
                     for e in (eps - h, eps + h))
-    assert solution.force == pytest.approx((above.energy - below.energy) / (2 * h * span), rel=5e-4)
+    assert solution.predicted.force == pytest.approx((above.energy - below.energy) / (2 * h * span), rel=5e-4)
 
 
 def test_forward_command_runs_the_mechanics_model():
@@ -247,7 +247,7 @@ def test_tuned_design_is_nearer_its_target_under_the_mechanics_model_than_eq4_an
     assert report["tuning"]["distance_fraction"] < report["tuning"]["start_distance_fraction"]
 
 
-def test_the_check_can_run_the_mechanics_model():
+def test_the_check_can_run_the_mechanics_model(tmp_path):
     import kiri_inverse as ki
 
     from .conftest import ROOT
@@ -255,6 +255,12 @@ def test_the_check_can_run_the_mechanics_model():
     result = ki.design(ROOT / "targets" / "spheroid.stl", model="mechanics")
     assert result.report()["check"]["model"] == "mechanics"
     assert result.check.to_predicted_rms < 0.05 * result.check.length
+    # The pull the clamps need, the same from the sheet's DXF read back by the forward command.
+    assert result.pull > 0 and result.report()["check"]["pull_n"] == result.pull and "pulled with" in result.summary()
+    dxf = tmp_path / "spheroid.dxf"
+    result.write_dxf(dxf)
+    assert forward_design(str(dxf), result.eps_re, model="mechanics").predicted.force == pytest.approx(result.pull, rel=0.01)
+    assert ki.design(ROOT / "targets" / "spheroid.stl", check=True).pull is None  # affine: no energy
     # A model for a check that does not run is refused, not ignored.
     from kiri_inverse.errors import OptionError
 

@@ -55,6 +55,10 @@ class Predicted:
         The common modulus, chord ratio and the strain.
     moduli : (q,) float
         Each ribbon's modulus (all ``k`` in the affine model).
+    force : float or None
+        The reaction between the clamps (N) in the mechanics model: the derivative of its
+        minimum energy with respect to their separation; None in the affine model, which
+        has no energy.
     """
 
     vertices: Array
@@ -69,6 +73,7 @@ class Predicted:
     r: float
     eps: float
     moduli: Array
+    force: float | None = None
 
 
 def pop_signs(pop: str, count: int) -> Array:

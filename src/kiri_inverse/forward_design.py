@@ -97,10 +97,8 @@ class ForwardDesign:
     units : tuple of dict
         For a combinatorial sheet, each unit's shape, pop, r, k and K at its centre.
     model : str
-        The forward model, ``affine`` or ``mechanics``.
-    force : float or None
-        The mechanics model's reaction between the clamps (N, :attr:`Mechanics.force`);
-        None under the affine model, which has no energy.
+        The forward model, ``affine`` or ``mechanics`` (whose ``predicted.force`` is the
+        pull between the clamps).
     """
 
     source: str
@@ -112,7 +110,6 @@ class ForwardDesign:
     curvature: Curvature
     units: tuple[dict[str, Any], ...] = ()
     model: str = "affine"
-    force: float | None = None
 
     def report(self) -> dict[str, Any]:
         """The forward design as JSON-ready data."""
@@ -124,7 +121,7 @@ class ForwardDesign:
             "r": self.predicted.r,
             "k": self.predicted.k,
             "ribbon_k": self.predicted.moduli.tolist(),
-            "force_n": self.force,
+            "force_n": self.predicted.force,
             "n_ribbons": len(self.predicted.stations),
             "precursor_size_mm": np.ptp(self.boundary, axis=0).tolist(),
             "curvature": self.curvature.as_dict(),
@@ -142,8 +139,8 @@ class ForwardDesign:
             f"strain      {self.strain:.4f} (the precursor takes up to {self.strain_limit:.4f}); "
             f"{self.model} model: r = {self.predicted.r:.4f}, k = {self.predicted.k:.4f}"
             + (" (means over the ribbons)" if self.model == "mechanics" else ""),
-            *([f"force       {self.force:.4f} N between the clamps (the energy's derivative by their separation)"]
-              if self.force is not None else []),
+            *([f"force       {self.predicted.force:.4f} N between the clamps (the energy's derivative by their "
+               "separation)"] if self.predicted.force is not None else []),
             f"curvature   K at C = {c.centre_gaussian:.3e} /mm^2 ({sign}), K a^2 = "
             f"{c.normalized_centre_gaussian:.4f}, H at C = {c.centre_mean:.4f} /mm",
             f"Gauss-Bonnet  int K dA {c.integral_gaussian:.4f} + int k_g ds {c.integral_geodesic:.4f} + corners "
@@ -271,9 +268,9 @@ def forward_design(
             raise OptionError("--pop: the mechanics model pops every ribbon up")
         solution = solve(boundary, stations, strain, sheet_material or material(),
                          ribbon_width or RIBBON_WIDTH, boundary_width or BOUNDARY_WIDTH)
-        predicted, force = solution.predicted, solution.force
+        predicted = solution.predicted
     else:
-        predicted, force = forward(boundary, stations, strain, pop=pop), None
+        predicted = forward(boundary, stations, strain, pop=pop)
     middle = int(np.argmin(np.abs(predicted.stations)))
     half_length = 0.5 * float(np.ptp(boundary[:, 0]))
     curvature = analyse(predicted.vertices, predicted.faces, predicted.backbone[middle], half_length)
@@ -286,5 +283,4 @@ def forward_design(
         predicted=predicted,
         curvature=curvature,
         model=model,
-        force=force,
     )

@@ -204,7 +204,8 @@ class Mechanics:
     ----------
     predicted : Predicted
         The surface, as the affine model gives it (``moduli``: each ribbon's k, 0 where it
-        is taut and flat; ``k``, ``r``: the ribbons' means).
+        is taut and flat; ``k``, ``r``: the ribbons' means; ``force``: the reaction between
+        the clamps, N).
     boundary : (n, 2) float
         The deformed boundary, both halves, in z = 0 (mm, centred).
     energy : float
@@ -217,9 +218,6 @@ class Mechanics:
         How far the upper boundary's middle (x = 0) lies off the straight line through the
         outer ribbons' attachments (mm): negative where the edge between them is concave
         (bows towards the axis), 0 where it is straight.
-    force : float
-        The reaction between the clamps (N): the derivative of the minimum energy with
-        respect to the ends' separation, the stretch constraint's Lagrange multiplier.
     """
 
     predicted: Predicted
@@ -228,7 +226,6 @@ class Mechanics:
     constraint_error: float
     phi: Array
     sag: float
-    force: float
 
     @property
     def taut(self) -> int:
@@ -395,7 +392,7 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
     predicted = Predicted(
         vertices=vertices, faces=faces, stations=u, lengths=chain.lengths, rises=amplitude,
         tilts=np.arccos(cos_tilt), backbone=backbone, ribbons=rows, k=float(np.mean(k)),
-        r=float(np.mean(ratio)), eps=float(eps), moduli=k,
+        r=float(np.mean(ratio)), eps=float(eps), moduli=k, force=force,
     )
     outer = held[[np.argmin(u), np.argmax(u)]]
     x, y = nodes[:, 0], nodes[:, 1]
@@ -404,15 +401,15 @@ def _surface(chain: _Chain, phi: Array, eps: float, energy: float, error: float,
     middle = y[j] + (y[j + 1] - y[j]) * (0.0 - x[j]) / (x[j + 1] - x[j])
     sag = middle - np.interp(0.0, outer[:, 0], outer[:, 1])
     return Mechanics(predicted=predicted, boundary=deformed, energy=energy, constraint_error=error, phi=phi,
-                     sag=float(sag), force=force)
+                     sag=float(sag))
 
 
 @dataclass(frozen=True)
 class ForceCurve:
     """Reaction force against strain: the derivative of the minimum energy with respect to
-    the ends' separation (N, :attr:`Mechanics.force`); how many ribbons are still taut
-    (flat) at each strain, which shows the order they buckle in; and the upper edge's sag
-    (:attr:`Mechanics.sag`, mm)."""
+    the ends' separation (N, the solutions' ``predicted.force``); how many ribbons are
+    still taut (flat) at each strain, which shows the order they buckle in; and the upper
+    edge's sag (:attr:`Mechanics.sag`, mm)."""
 
     strain: Array
     energy: Array
@@ -437,8 +434,8 @@ def force_curve(
         solutions.append(solve(boundary, stations, eps, sheet, ribbon_width, boundary_width, segments, start=start))
         start = solutions[-1].phi
     return ForceCurve(strain=strains, energy=np.array([m.energy for m in solutions]),
-                      force=np.array([m.force for m in solutions]), taut=np.array([m.taut for m in solutions]),
-                      sag=np.array([m.sag for m in solutions]))
+                      force=np.array([m.predicted.force for m in solutions]),
+                      taut=np.array([m.taut for m in solutions]), sag=np.array([m.sag for m in solutions]))
 
 
 def critical_strain(

@@ -180,9 +180,16 @@ class Design:
                 "distance_fraction": self.precursor.distance,
                 "evaluations": self.precursor.evaluations,
             },
-            "check": None if self.check is None else {"model": self.model, **self.check.as_dict()},
+            "check": None if self.check is None else {"model": self.model, "pull_n": self.pull,
+                                                      **self.check.as_dict()},
             "timings_s": dict(self.timings),
         }
+
+    @property
+    def pull(self) -> float | None:
+        """The pull between the clamps at ``eps_re`` (N) when the check ran the mechanics
+        model (its ``predicted.force``); None otherwise."""
+        return None if self.predicted is None else self.predicted.force
 
     def summary(self) -> str:
         """A one-screen summary of the design."""
@@ -213,7 +220,8 @@ class Design:
             f"{len(self.pattern.cuts)} cuts (ribbon {self.pattern.ribbon_width:g} mm, "
             f"boundary {self.pattern.boundary_width:g} mm)",
             f"clamps      {self.sheet.clamp_distance[0]:.2f} mm apart, stretched to "
-            f"{self.sheet.clamp_distance[1]:.2f} mm",
+            f"{self.sheet.clamp_distance[1]:.2f} mm"
+            + (f", pulled with {self.pull:.3f} N (mechanics model)" if self.pull is not None else ""),
             f"material    {self.material.name}: peak bending strain {100 * self.strain.worst:.2f} % "
             f"in the {'most bent' if self.model == 'mechanics' and self.predicted is not None else 'shortest'} "
             f"ribbon ({self.strain.worst_length:.1f} mm), "
