@@ -30,9 +30,9 @@ energy is minimized (SLSQP, analytic gradients) under that, the ends staying on 
 axis and ``c <= L``. The reaction force is the derivative of the minimum energy with
 respect to the ends' separation: the stretch constraint's Lagrange multiplier, found by
 least squares from the energy's gradient and those of the constraints that hold at the
-solution (it matches central differences of the energy to 1e-4). The ribbons then take their own ``k``, rise and tilt
-(the tilt from the geodesic condition of :mod:`kiri_inverse.forward`, on the solved
-stations) and the surface is built as there.
+solution (it matches central differences of the energy to 1e-4). The ribbons then take
+their own ``k``, rise and tilt (the tilt from the geodesic condition of
+:mod:`kiri_inverse.forward`, on the solved stations) and the surface is built as there.
 """
 
 from __future__ import annotations
