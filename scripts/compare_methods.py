@@ -21,12 +21,11 @@ from pathlib import Path
 
 from kiri_inverse import design
 from kiri_inverse.check import Surface, compare
-from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED
-from kiri_inverse.pipeline import METHODS, predict
+from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, METHODS, MODELS
+from kiri_inverse.pipeline import predict
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ("droplet", "vase")
-MODELS = ("affine", "mechanics")
 #: (boundary ribbon width, cut pitch) in mm for the second table.
 WIDTHS = ((0.75, 1.5), (1.5, 1.5), (3.0, 1.5), (6.0, 1.5), (1.5, 0.75), (1.5, 3.0))
 

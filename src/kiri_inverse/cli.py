@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from . import __version__
-from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH, UNITS
+from .defaults import BOUNDARY_WIDTH, METHODS, MODELS, RIBBON_WIDTH, UNITS
 from .dxf import DXF_VERSIONS
 from .material import MATERIALS
 
@@ -164,12 +164,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--no-check", action="store_true", help="skip the forward check (no predicted shape)"
     )
-    parser.add_argument("--method", choices=["eq4", "isometric", "tuned"], default="eq4",
+    parser.add_argument("--method", choices=METHODS, default=METHODS[0],
                         help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
                         "station's geodesic, the boundary's length kept locally; tuned: those ribbons' "
                         "lengths tuned so that the mechanics model's shape comes nearest the target "
                         "(~30 s on the shipped targets)")
-    parser.add_argument("--model", choices=["affine", "mechanics"], default=None,
+    parser.add_argument("--model", choices=MODELS, default=None,
                         help="forward model of the check (default: mechanics for --method tuned, "
                         "the model it is tuned under; affine otherwise)")
     cut = parser.add_argument_group("the cut file")
@@ -314,7 +314,7 @@ def build_forward_parser() -> argparse.ArgumentParser:
     parser.add_argument("--pop", metavar="SIGNS", help="for a primitive or DXF: which way each ribbon pops, "
                         "+ (up) or -, repeated along the ribbons (default: all +)")
     parser.add_argument("--dxf", metavar="FILE.dxf", help="for a layout: also write its cut file")
-    parser.add_argument("--model", choices=["affine", "mechanics"], default="affine",
+    parser.add_argument("--model", choices=MODELS, default=MODELS[0],
                         help="forward model (default affine; mechanics: inextensible boundary, elastica ribbons)")
     parser.add_argument("--material", choices=list(MATERIALS), default="pet", help="for the mechanics model")
     parser.add_argument("-o", "--output", metavar="SHAPE", help="the predicted shape: .stl, or .ply/.glb coloured "

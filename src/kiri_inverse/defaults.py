@@ -12,6 +12,8 @@ __all__ = [
     "FLAT_TOLERANCE",
     "GEODESIC_BAND",
     "MERGE_TOLERANCE",
+    "METHODS",
+    "MODELS",
     "FIT_SAMPLES",
     "RIBBON_SAMPLES",
     "RIBBON_WIDTH",
@@ -29,6 +31,10 @@ __all__ = [
     "WARM_UP_FACES",
 ]
 
+#: The ways a precursor can be found (``design(method=...)``, ``--method``; the first is the default).
+METHODS = ("eq4", "isometric", "tuned")
+#: The forward models (``--model``).
+MODELS = ("affine", "mechanics")
 #: Width of the continuous boundary ribbon (paper: 1.5 mm).
 BOUNDARY_WIDTH = 1.5
 #: Pitch of the parallel cuts, i.e. the width of one discrete ribbon (paper: 1.5 mm).

@@ -29,7 +29,7 @@ import numpy.typing as npt
 
 from . import shapes
 from .curvature import Curvature, analyse, colour_scale
-from .defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
+from .defaults import BOUNDARY_WIDTH, MODELS, RIBBON_WIDTH
 from .errors import OptionError
 from .files import write_json, write_mesh
 from .forward import Predicted, forward, pop_signs, strain_limit
@@ -245,8 +245,8 @@ def forward_design(
         return _layout_design(precursor, strain)
     if strain is None or not (np.isfinite(strain) and strain > 0):
         raise OptionError(f"--strain: must be a positive number, not {strain}")
-    if model not in ("affine", "mechanics"):
-        raise OptionError(f"--model: must be affine or mechanics, not {model!r}")
+    if model not in MODELS:
+        raise OptionError(f"--model: must be one of {', '.join(MODELS)}, not {model!r}")
     if text.lower().endswith(".dxf"):
         from .dxf import read_dxf
 

@@ -25,7 +25,17 @@ import numpy.typing as npt
 
 from . import __version__
 from .check import Check, Surface, colour_map, compare, surface_distance
-from .defaults import BOUNDARY_WIDTH, CHECK_SAMPLES, CHECK_SEED, RIBBON_WIDTH, SMALL_TARGET, UNITS, WARM_UP_FACES
+from .defaults import (
+    BOUNDARY_WIDTH,
+    CHECK_SAMPLES,
+    CHECK_SEED,
+    METHODS,
+    MODELS,
+    RIBBON_WIDTH,
+    SMALL_TARGET,
+    UNITS,
+    WARM_UP_FACES,
+)
 from .dxf import write_dxf, write_svg
 from .elastica import ElasticaFit, fit_elastica
 from .extract import Curves, extract
@@ -45,9 +55,6 @@ from .solid import open_surface
 from .tune import Tuned, map_tuned
 
 __all__ = ["METHODS", "Design", "design", "predict"]
-
-#: The ways a precursor can be found (``design(method=...)``, ``--method``).
-METHODS = ("eq4", "isometric", "tuned")
 
 TargetLike = str | os.PathLike[str] | Mesh | tuple[npt.ArrayLike, npt.ArrayLike]
 
@@ -385,8 +392,8 @@ def design(
         raise OptionError("--model needs the forward check; drop --no-check")
     if model is None:
         model = "mechanics" if method == "tuned" else "affine"
-    if method not in METHODS or model not in ("affine", "mechanics"):
-        raise OptionError(f"--method must be one of {', '.join(METHODS)} and --model affine or mechanics, "
+    if method not in METHODS or model not in MODELS:
+        raise OptionError(f"--method must be one of {', '.join(METHODS)} and --model one of {', '.join(MODELS)}, "
                           f"not {method!r}, {model!r}")
     rules = rules or Rules()
     sheet_material = sheet_material or material()
