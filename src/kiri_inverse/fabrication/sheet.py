@@ -33,7 +33,7 @@ from ..validate import non_negative, positive
 from .engraving import glyph_paths, measure
 from .pattern import Pattern
 
-__all__ = ["TAB_OVERLAP", "Extras", "Sheet", "Text", "make_sheet"]
+__all__ = ["TAB_OVERLAP", "Extras", "Sheet", "Text", "default_tab_width", "make_sheet", "tab_outlines"]
 
 #: How far a tab reaches into the sheet, as a share of the boundary ribbon's width.
 TAB_OVERLAP = 0.75
@@ -155,35 +155,60 @@ class Sheet:
         return _extents(self.outline, self.texts)
 
 
+def default_tab_width(boundary: Array) -> float:
+    """A tab's width when none is asked for: 60 % of the sheet's height, at most 30 mm."""
+    return min(30.0, 0.6 * float(np.ptp(boundary[:, 1])))
+
+
+def tab_outlines(
+    boundary: Array, boundary_width: float, tab_width: float, tab_length: float, middle: float
+) -> list[Array]:
+    """The two grip tabs' outlines ``(n, 2)``, at the low-x end and the high-x end.
+
+    A tab is ``tab_length`` beyond the sheet's end and ``tab_width`` wide, centred on the
+    mid-line ``y = middle``; it reaches into the sheet by :data:`TAB_OVERLAP` of the
+    boundary ribbon's width past where the outline crosses the mid-line, never into the
+    boundary ribbon's inner edge (less a clearance). Where the sheet's end is dented the
+    tab fills the dent outside the boundary ribbon. The finite-element model clamps the
+    boundary ribbon where these lie on it.
+    """
+    from shapely.geometry import Polygon, box
+
+    x0, x1 = boundary[:, 0].min(), boundary[:, 0].max()
+    b = boundary_width
+    inside = Polygon(boundary).buffer(-b).buffer((1.0 - TAB_OVERLAP) * b)  # where the cuts end, and a clearance
+    along = crossings(boundary[:, ::-1], middle)[0]  # the outline's x on the mid-line
+    along = along if along.size else np.array([x0, x1])
+    tabs = []
+    for end, direction, on_axis in ((x0, -1.0, along.min()), (x1, 1.0, along.max())):
+        reach = on_axis - direction * TAB_OVERLAP * b
+        low, high = sorted((reach, end + direction * tab_length))
+        tab = box(low, middle - tab_width / 2, high, middle + tab_width / 2).difference(inside)
+        if tab.geom_type != "Polygon":  # the part that holds the grip, beyond the sheet
+            tab = max(tab.geoms, key=lambda piece: piece.area)
+        tabs.append(np.asarray(tab.exterior.coords)[:-1])
+    return tabs
+
+
 def make_sheet(pattern: Pattern, eps_re: float, extras: Extras | None = None) -> Sheet:
     """Lay out the sheet of a pattern to be stretched by ``eps_re``."""
-    from shapely.geometry import Polygon, box
+    from shapely.geometry import Polygon
 
     extras = extras or Extras()
     boundary = pattern.boundary
     x0, x1 = boundary[:, 0].min(), boundary[:, 0].max()
-    height = float(np.ptp(boundary[:, 1]))
     middle = pattern.centre[1]
     shape = Polygon(boundary)
     tab_width = 0.0
     holes, tabs = [], []
     if extras.tabs:
-        tab_width = extras.tab_width or min(30.0, 0.6 * height)
-        length = extras.tab_length
-        b = pattern.boundary_width
-        inside = shape.buffer(-b).buffer((1.0 - TAB_OVERLAP) * b)  # where the cuts end, and a clearance
-        along = crossings(boundary[:, ::-1], middle)[0]  # the outline's x on the mid-line
-        along = along if along.size else np.array([x0, x1])
-        for end, direction, on_axis in ((x0, -1.0, along.min()), (x1, 1.0, along.max())):
-            reach = on_axis - direction * TAB_OVERLAP * b
-            low, high = sorted((reach, end + direction * length))
-            tab = box(low, middle - tab_width / 2, high, middle + tab_width / 2).difference(inside)
-            if tab.geom_type != "Polygon":  # the part that holds the grip, beyond the sheet
-                tab = max(tab.geoms, key=lambda piece: piece.area)
-            tabs.append(np.asarray(tab.exterior.coords)[:-1])
-            shape = shape.union(tab)
-            if extras.clamp_hole:
-                holes.append((end + direction * length / 2, middle, extras.clamp_hole))
+        tab_width = extras.tab_width or default_tab_width(boundary)
+        tabs = tab_outlines(boundary, pattern.boundary_width, tab_width, extras.tab_length, middle)
+        for tab in tabs:
+            shape = shape.union(Polygon(tab))
+        if extras.clamp_hole:
+            for end, direction in ((x0, -1.0), (x1, 1.0)):
+                holes.append((end + direction * extras.tab_length / 2, middle, extras.clamp_hole))
     if extras.kerf:
         shape = shape.buffer(extras.kerf / 2, join_style="mitre")
     clamp_holes = len(holes)
