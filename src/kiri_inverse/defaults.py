@@ -11,6 +11,8 @@ __all__ = [
     "CHECK_SAMPLES",
     "CHECK_SEED",
     "DXF_VERSION",
+    "FE_IMPERFECTION",
+    "FE_RIBBON_SEGMENTS",
     "FIT_SAMPLES",
     "FLAT_TOLERANCE",
     "GEODESIC_BAND",
@@ -116,3 +118,10 @@ MERGE_TOLERANCE = 1e-9
 GEODESIC_BAND = 0.02
 #: Millimetres per unit of the target file.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+
+# The finite-element engine (kiri_inverse.forward.fe): elements along a ribbon, and its
+# initial half-sine out of the plane (a share of its length). 80 elements and 1e-4 put a
+# pinned ribbon's rise within 0.01 % and its end force within 0.05 % of the elastica's
+# (outputs/fe-ribbon.md); the force falls short by about the imperfection over the rise.
+FE_RIBBON_SEGMENTS = 80
+FE_IMPERFECTION = 1e-4

@@ -1,0 +1,381 @@
+"""An experiment, not yet a forward model: the whole sheet as cut, simulated by the
+finite-element engine (:mod:`kiri_inverse.forward.fe`), pulled at its grip tabs.
+
+The boundary ribbon is a chain of beams along its centre line (the outline offset inward
+by b / 2), each discrete ribbon one along its station from the boundary ribbon's inner
+edge to the other (the cut's length), joined to the centre line by an element RIGID times
+stiffer; the boundary ribbon's nodes under the grip tabs
+(:func:`kiri_inverse.fabrication.sheet.tab_outlines`) are clamped, at one end fixed, at
+the other moved along x in load steps; each ribbon starts from a half-sine out of the
+plane on the side it should pop to. Where Newton fails at a quarter of the nominal step,
+a viscous step is tried (DAMPING). docs/DEVELOPMENT.md says what it does on the paper's
+circle and why it is not a reference yet.
+
+    python scripts/fe_sheet.py circle:60 0.3        # a primitive, a strain
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from kiri_inverse.core.elastica import moduli_from_chord_ratios
+from kiri_inverse.core.geometry import chords
+from kiri_inverse.defaults import FE_IMPERFECTION, MIN_CUT, RIBBON_SAMPLES, TAB_LENGTH
+from kiri_inverse.errors import InfeasibleError
+from kiri_inverse.fabrication.material import Material, material
+from kiri_inverse.fabrication.pattern import make_pattern
+from kiri_inverse.fabrication.sheet import default_tab_width, tab_outlines
+from kiri_inverse.forward.affine import Predicted, close_ends
+from kiri_inverse.forward.fe import HALVINGS, _Model, section
+from kiri_inverse.forward.primitives import precursor_outline
+
+Array = npt.NDArray[np.float64]
+
+#: How many times stiffer than the ribbon the element joining it to the boundary ribbon is.
+RIGID = 100.0
+#: A ribbon whose rise is below this share of its length counts as still flat.
+FLAT_RISE = 0.02
+#: The viscous step: damping per node, the vanishing mass that carries it, sub-steps.
+DAMPING, MASS, SUBSTEPS = 1e-5, 1e-12, 20
+#: Load steps to the strain, largest element along the boundary ribbon (mm), elements per ribbon.
+STEPS, ELEMENT, SEGMENTS = 20, 1.0, 16
+
+
+class _SheetModel(_Model):
+    """The engine's model with a viscous step for crossing snaps."""
+
+    masses = False
+
+    def damped_step(self, increment: float, substeps: int) -> bool:
+        """One load step as a viscous flow instead of a sequence of equilibria: every node
+        held back by ``DAMPING`` per unit speed with a vanishing mass (the way static
+        stabilisation works in Abaqus); static steps after it take the viscous forces away."""
+        ops = self.ops
+        if not self.masses:
+            for tag in range(1, self.nodes + 1):
+                ops.mass(tag, *([MASS] * 6))
+            self.masses = True
+        ops.rayleigh(DAMPING / MASS, 0.0, 0.0, 0.0)
+        ops.integrator("Newmark", 0.5, 0.25)
+        ops.analysis("Transient")
+        done = self._solve(lambda: ops.analyze(substeps, increment / substeps))
+        ops.rayleigh(0.0, 0.0, 0.0, 0.0)
+        return done
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """What the finite-element run gives.
+
+    Attributes
+    ----------
+    predicted : Predicted
+        The shape at the last strain (design frame), ``force`` the clamps' reaction (N).
+    strains, forces : (n,) float
+        The path: each converged step's strain and reaction between the clamps (N).
+    flat : (n, q) bool
+        At each step, which ribbons are still flat (rise below :data:`FLAT_RISE` of
+        their length), in the order of ``predicted.stations``.
+    sags : (n,) float
+        At each step, how far the upper edge's middle lies below the line between the
+        outermost ribbons' upper roots (mm; negative: the edge is still concave there).
+    nodes, elements : int
+        The model's size.
+    """
+
+    predicted: Predicted
+    strains: Array
+    forces: Array
+    flat: npt.NDArray[np.bool_]
+    sags: Array
+    nodes: int
+    elements: int
+
+    def critical_strain(self) -> float:
+        """The strain at which the upper edge turns straight (its sag crosses 0), linearly
+        interpolated between steps.
+
+        Raises
+        ------
+        InfeasibleError
+            When the sag does not cross 0 along the path.
+        """
+        crossing = np.flatnonzero((self.sags[:-1] < 0.0) & (self.sags[1:] >= 0.0))
+        if not crossing.size:
+            raise InfeasibleError("the upper edge does not turn straight along the simulated path")
+        i = crossing[0]
+        s0, s1 = self.sags[i], self.sags[i + 1]
+        return float(self.strains[i] + (self.strains[i + 1] - self.strains[i]) * -s0 / (s1 - s0))
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """The sheet's strips as nodes of the model (precursor frame of the pattern)."""
+
+    ring: list[int]  # the boundary ribbon's centre-line nodes, once round (closed)
+    ring_points: Array  # their flat positions (m, 2)
+    outer: Array  # the outline's points beside them (m, 2)
+    ribbons: list[list[int]]  # each ribbon's nodes from its low-y root to its high-y one
+    free: list[tuple[int, int]]  # where each ribbon's free part starts and ends in that list
+    lengths: Array  # each ribbon's free (cut) length
+    stations: Array
+
+
+def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbon_width: float, boundary_width: float,
+             material: Material, pop: Array, element: float, segments: int, imperfection: float) -> _Layout:
+    from shapely.geometry import LinearRing, Point, Polygon
+
+    sheet = Polygon(boundary)
+    if not sheet.exterior.is_ccw:
+        sheet = Polygon(boundary[::-1])
+    centre_line = sheet.buffer(-boundary_width / 2.0)
+    inner = sheet.buffer(-boundary_width)
+    if centre_line.geom_type != "Polygon" or inner.geom_type != "Polygon" or inner.is_empty:
+        raise InfeasibleError("the boundary ribbon leaves no single piece inside the sheet")
+    ring_line = LinearRing(centre_line.exterior.coords)
+    ring_coords = np.asarray(ring_line.coords)
+    inner_coords = np.asarray(inner.exterior.coords)[:-1]
+    low_in, high_in = chords(inner_coords, stations)
+    low_c, high_c = chords(ring_coords[:-1], stations)
+    keep = np.isfinite(low_in) & np.isfinite(low_c) & (high_in - low_in > 0.0)
+    stations, pop = stations[keep], pop[keep]
+    low_in, high_in, low_c, high_c = low_in[keep], high_in[keep], low_c[keep], high_c[keep]
+    # The ring's nodes: every ribbon's two roots, and between them no farther apart than ``element``.
+    perimeter = ring_line.length
+    roots = np.array([[ring_line.project(Point(u, y)) for y in (lo, hi)]
+                      for u, lo, hi in zip(stations, low_c, high_c, strict=True)]).reshape(-1, 2)
+    marks = np.unique(np.concatenate([roots.ravel(), [0.0]]))
+    spans = np.diff(np.append(marks, perimeter))
+    params = np.concatenate([m + np.arange(n) * s / n for m, s, n in
+                             zip(marks, spans, np.maximum(1, np.ceil(spans / element - 1e-9)).astype(int), strict=True)])
+    ring_points = np.array([ring_line.interpolate(p).coords[0] for p in params])
+    # The outline beside each ring node: b / 2 outward, across the ring.
+    tangent = np.roll(ring_points, -1, axis=0) - np.roll(ring_points, 1, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    outward = np.column_stack([tangent[:, 1], -tangent[:, 0]])  # right of a counter-clockwise ring
+    outer = ring_points + 0.5 * boundary_width * outward
+    ring = [model.node((x, y, 0.0)) for x, y in ring_points]
+    model.chain([*ring, ring[0]], section(boundary_width, material))
+    node_of = {round(float(p), 9): tag for p, tag in zip(params, ring, strict=True)}
+    ribbon_section = section(ribbon_width, material)
+    link = (ribbon_section[0], ribbon_section[1] * RIGID, ribbon_section[2] * RIGID, *ribbon_section[3:])
+    ribbons, free = [], []
+    lengths = high_in - low_in
+    for (p_lo, p_hi), u, lo, side, length in zip(roots, stations, low_in, pop, lengths, strict=True):
+        s = np.linspace(0.0, 1.0, segments + 1)
+        bump = side * imperfection * length * np.sin(np.pi * s)
+        strip = [model.node((u, lo + length * si, zi)) for si, zi in zip(s, bump, strict=True)]
+        root_lo, root_hi = node_of[round(float(p_lo), 9)], node_of[round(float(p_hi), 9)]
+        model.beam(root_lo, strip[0], link)
+        model.chain(strip, ribbon_section)
+        model.beam(strip[-1], root_hi, link)
+        ribbons.append([root_lo, *strip, root_hi])
+        free.append((1, len(strip)))
+    return _Layout(ring, ring_points, outer, ribbons, free, lengths, stations)
+
+
+def simulate(
+    boundary: Array,
+    stations: Array,
+    eps: float,
+    ribbon_width: float,
+    boundary_width: float,
+    material: Material,
+    clamps: Sequence[Array],
+    pop: npt.ArrayLike | None = None,
+    steps: int = STEPS,
+    element: float = ELEMENT,
+    segments: int = SEGMENTS,
+    imperfection: float = FE_IMPERFECTION,
+    samples: int = RIBBON_SAMPLES,
+) -> Simulation:
+    """Pull the sheet as cut to strain ``eps`` and return its shape and path.
+
+    Parameters
+    ----------
+    boundary : (n, 2) float
+        The precursor boundary Gamma^P (the outline as cut, mm).
+    stations : (q,) float
+        x of the discrete ribbons' centre lines, in the frame of ``boundary``.
+    clamps : two (p, 2) float
+        The grip tabs' outlines at the low-x and high-x ends: the boundary ribbon's nodes
+        inside them are clamped.
+    pop : (q,) float, optional
+        The side each ribbon is seeded to buckle to (+1 up, -1 down); default all up.
+    steps : int
+        Load steps to ``eps`` (each halved, up to :data:`HALVINGS` times, when Newton fails).
+    element : float
+        Largest element along the boundary ribbon (mm).
+    segments : int
+        Elements along each ribbon's free part.
+    imperfection : float
+        The ribbons' initial half-sine, a share of their lengths.
+
+    Raises
+    ------
+    InfeasibleError
+        A strain that is not positive, a clamp that holds no node, or a run that does not
+        converge (the message gives the strain reached); no shape is returned then.
+    """
+    from shapely.geometry import Point, Polygon
+
+    boundary = np.asarray(boundary, dtype=float)
+    order = np.argsort(stations)
+    stations = np.asarray(stations, dtype=float)[order]
+    pop = np.ones(len(stations)) if pop is None else np.sign(np.asarray(pop, dtype=float))[order]
+    if not eps > 0:
+        raise InfeasibleError(f"strain {eps:.4g} is not positive")
+    model = _SheetModel()
+    ops = model.ops
+    layout = _lay_out(model, boundary, stations, ribbon_width, boundary_width, material, pop, element, segments,
+                      imperfection)
+    x_low, x_high = boundary[:, 0].min(), boundary[:, 0].max()
+    span = x_high - x_low
+    held = []
+    for outline in clamps:
+        tab = Polygon(outline).buffer(1e-9 * span)
+        held.append([tag for tag, p in zip(layout.ring, layout.ring_points, strict=True) if tab.contains(Point(p))])
+        if not held[-1]:
+            raise InfeasibleError("a grip tab holds no part of the boundary ribbon")
+    fixed_end, pulled_end = sorted(held, key=lambda tags: ops.nodeCoord(tags[0], 1))
+    for tag in fixed_end:
+        ops.fix(tag, 1, 1, 1, 1, 1, 1)
+    for tag in pulled_end:
+        ops.fix(tag, 0, 1, 1, 1, 1, 1)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    for tag in pulled_end:
+        ops.sp(tag, 1, eps * span)
+    model.analysis()
+
+    centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
+    strains, forces, flat, sags = [0.0], [0.0], [np.zeros(len(layout.stations), bool)], [float("nan")]
+    nominal = 1.0 / steps
+    # As for one ribbon (pinned_ribbon), the first step small against the imperfection's bow.
+    shortest = float(np.min(layout.lengths))
+    first = np.pi**2 * (imperfection * shortest) ** 2 / shortest / (eps * span)
+    done, increment, damped = 0.0, min(nominal, first), 0
+    while done < 1.0 - 1e-12:
+        increment = min(increment, 1.0 - done)
+        if model.step(increment):
+            increment = min(2.0 * increment, nominal)
+        elif increment <= nominal / 4 and model.damped_step(increment, SUBSTEPS):
+            damped += 1
+        elif increment > nominal / 2**HALVINGS:
+            increment /= 2.0
+            continue
+        else:
+            ops.wipe()
+            raise InfeasibleError(
+                f"the finite-element simulation did not converge past strain {done * eps:.4g} (asked {eps:.4g})"
+            )
+        done += increment
+        ops.reactions()
+        strains.append(done * eps)
+        forces.append(float(sum(ops.nodeReaction(tag, 1) for tag in pulled_end)))
+        rises, _ = _rises(model, layout)
+        flat.append(rises < FLAT_RISE * layout.lengths)
+        sags.append(_sag(model, layout, centre[0]))
+    if damped and not model.step(0.0):  # the last state must be an equilibrium, not a viscous one
+        ops.wipe()
+        raise InfeasibleError(f"the finite-element simulation found no equilibrium at strain {eps:.4g}")
+    predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre)
+    simulation = Simulation(predicted=predicted, strains=np.array(strains), forces=np.array(forces),
+                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements)
+    ops.wipe()
+    return simulation
+
+
+def _rises(model: _Model, layout: _Layout) -> tuple[Array, Array]:
+    """Each ribbon's rise (the distance of its free part's middle node from its chord) and
+    that middle node's offset from the chord's midpoint ``(q, 3)``."""
+    offsets = []
+    for tags, (first, last) in zip(layout.ribbons, layout.free, strict=True):
+        ends = model.position(tags[first]), model.position(tags[last])
+        middle = model.position(tags[(first + last) // 2])
+        offsets.append(middle - 0.5 * (ends[0] + ends[1]))
+    offsets = np.array(offsets)
+    return np.linalg.norm(offsets, axis=1), offsets
+
+
+def _sag(model: _Model, layout: _Layout, x_middle: float) -> float:
+    points = np.array([model.position(tag) for tag in layout.ring])
+    upper = layout.ring_points[:, 1] > np.median(layout.ring_points[:, 1])
+    x, y = points[upper, 0], points[upper, 1]
+    first, last = model.position(layout.ribbons[0][-1]), model.position(layout.ribbons[-1][-1])
+    middle_x = 0.5 * (first[0] + last[0])
+    pick = np.argsort(np.abs(x - middle_x))[:2]
+    y_mid = np.interp(middle_x, np.sort(x[pick]), y[pick][np.argsort(x[pick])])
+    line = first[1] + (last[1] - first[1]) * (middle_x - first[0]) / (last[0] - first[0])
+    return float(y_mid - line)
+
+
+def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, force: float, pop: Array,
+               samples: int, x_low: float, centre: Array) -> Predicted:
+    """The deformed sheet as the models' surface: each ribbon from the outline through its
+    roots and its free part to the outline again, resampled to ``samples`` points."""
+    ring = np.array([model.position(tag) for tag in layout.ring])
+    tangent = np.roll(ring, -1, axis=0) - np.roll(ring, 1, axis=0)
+    outward = np.column_stack([tangent[:, 1], -tangent[:, 0], np.zeros(len(ring))])
+    outward /= np.linalg.norm(outward, axis=1, keepdims=True)
+    half = 0.5 * float(np.linalg.norm(layout.outer[0] - layout.ring_points[0]))
+    outer = ring + half * outward
+    shift = np.array([x_low + (1.0 + eps) * (centre[0] - x_low), centre[1], 0.0])  # where the centre went
+    rows, middles, ratios = [], [], []
+    first_tag = layout.ring[0]
+    for tags, (first, last), length in zip(layout.ribbons, layout.free, layout.lengths, strict=True):
+        points = np.array([model.position(tag) for tag in tags])
+        ends = [outer[tags[0] - first_tag]], [outer[tags[-1] - first_tag]]
+        line = np.vstack([ends[0], points, ends[1]])
+        rows.append(_resample(line, samples))
+        middles.append(points[(first + last) // 2])
+        ratios.append(np.linalg.norm(points[last] - points[first]) / length)
+    rows_array = np.array(rows) - shift
+    middle = np.array(middles) - shift
+    rises, offsets = _rises(model, layout)
+    k = moduli_from_chord_ratios(np.minimum(np.array(ratios), 1.0))
+    loop = layout.outer - centre
+    deformed = (outer - shift)[:, :2]
+    vertices, faces = close_ends(rows_array, layout.stations - centre[0], loop, deformed, samples)
+    return Predicted(
+        vertices=vertices, faces=faces, stations=layout.stations - centre[0], lengths=layout.lengths,
+        rises=pop * rises, tilts=np.arctan2(np.abs(offsets[:, 2]), offsets[:, 0]), backbone=middle,
+        ribbons=rows_array, k=float(np.mean(k)), r=float(np.mean(np.minimum(ratios, 1.0))), eps=float(eps),
+        moduli=k, force=float(force), pops=pop,
+    )
+
+
+def _resample(line: Array, samples: int) -> Array:
+    """``samples`` points evenly along a polyline's arc length."""
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
+    t = np.linspace(0.0, s[-1], samples)
+    return np.column_stack([np.interp(t, s, line[:, i]) for i in range(3)])
+
+
+def main(argv: Sequence[str]) -> None:
+    spec, eps = argv[0], float(argv[1])
+    ribbon_width = float(argv[2]) if len(argv) > 2 else 1.5
+    pattern = make_pattern(precursor_outline(spec), ribbon_width, min(ribbon_width, 1.5), MIN_CUT)
+    tabs = tab_outlines(pattern.boundary, pattern.boundary_width, default_tab_width(pattern.boundary),
+                        TAB_LENGTH, pattern.centre[1])
+    start = time.perf_counter()
+    try:
+        run = simulate(pattern.boundary, pattern.stations, eps, pattern.ribbon_width, pattern.boundary_width,
+                       material(), tabs)
+    except InfeasibleError as error:
+        print(f"{spec} at {eps:g}: {error} ({time.perf_counter() - start:.0f} s)")
+        return
+    shape = run.predicted
+    print(f"{spec} at {eps:g}: {run.nodes} nodes, {run.elements} elements, {time.perf_counter() - start:.0f} s; "
+          f"force {shape.force:.4f} N; largest rise {np.max(np.abs(shape.rises)):.2f} mm; "
+          f"z from {shape.vertices[:, 2].min():.2f} to {shape.vertices[:, 2].max():.2f} mm")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

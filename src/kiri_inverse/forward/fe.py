@@ -1,0 +1,180 @@
+"""The finite-element engine of kiri-inverse: OpenSeesPy, with the sheet's strips as
+3D corotational beams.
+
+A strip of the sheet (a discrete ribbon, or the boundary ribbon) is a chain of
+``elasticBeamColumn`` elements with OpenSees's ``Corotational`` transformation (large
+displacements and rotations, small strains) and its real rectangular section
+(:func:`section`: both bending stiffnesses and the torsion of a thin rectangle). The
+material is linear elastic (E, nu, thickness of a
+:class:`~kiri_inverse.fabrication.material.Material`).
+
+What is validated, against closed forms (``tests/forward/test_fe.py``,
+``scripts/fe_ribbon.py``, ``outputs/fe-ribbon.md``): one pinned ribbon
+(:func:`pinned_ribbon`), its Euler load and, past it, its rise, end force and shape
+against the elastica. The whole sheet as cut is not a forward model yet: see
+``docs/DEVELOPMENT.md`` (the finite-element reference) for where it stands.
+
+OpenSeesPy is an optional extra: ``pip install -e ".[fe]"``.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from itertools import pairwise
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ..defaults import FE_IMPERFECTION, FE_RIBBON_SEGMENTS
+from ..errors import InfeasibleError, OptionError
+from ..fabrication.material import Material
+
+__all__ = ["RibbonState", "pinned_ribbon", "section"]
+
+Array = npt.NDArray[np.float64]
+
+#: Newton's convergence test: the displacement increment's norm (mm), and its iterations.
+TOLERANCE, ITERATIONS = 1e-8, 40
+#: Newton's variants tried in turn at a load step until one converges.
+ALGORITHMS = (("Newton",), ("NewtonLineSearch", "-type", "Bisection"), ("KrylovNewton",))
+#: How many times a load step may be halved before the run gives up.
+HALVINGS = 8
+
+
+def _engine():  # the module openseespy.opensees
+    try:
+        import openseespy.opensees as ops
+    except ImportError as error:  # pragma: no cover - depends on the installation
+        raise OptionError("the finite-element engine needs OpenSeesPy: pip install -e '.[fe]'") from error
+    return ops
+
+
+def section(width: float, material: Material) -> tuple[float, float, float, float, float, float]:
+    """A strip's section for ``elasticBeamColumn``: ``A, E, G, J, Iy, Iz`` (N, mm).
+
+    ``width`` lies in the sheet's plane, the thickness across it. With the elements'
+    local x-z plane holding the sheet's normal (``vecxz`` = z), local y is in the plane:
+    ``Iy = w t^3 / 12`` is the soft, out-of-plane bending, ``Iz = t w^3 / 12`` the stiff,
+    in-plane one; ``J = w t^3 / 3 (1 - 0.63 t / w)`` (thin rectangle).
+    """
+    young = material.young_modulus * 1e3  # GPa -> N/mm^2
+    t = material.thickness
+    thin, wide = min(width, t), max(width, t)
+    torsion = wide * thin**3 / 3.0 * (1.0 - 0.63 * thin / wide)
+    shear = young / (2.0 * (1.0 + material.poisson_ratio))
+    return width * t, young, shear, torsion, width * t**3 / 12.0, t * width**3 / 12.0
+
+
+class _Model:
+    """One OpenSees model: its nodes, its beams and the analysis' set-up."""
+
+    def __init__(self) -> None:
+        self.ops = _engine()
+        self.ops.wipe()
+        self.ops.logFile(os.devnull, "-noEcho")  # the engine's own messages; failures raise here
+        self.ops.model("basic", "-ndm", 3, "-ndf", 6)
+        self.ops.geomTransf("Corotational", 1, 0.0, 0.0, 1.0)
+        self.nodes = 0
+        self.elements = 0
+
+    def node(self, point: Sequence[float]) -> int:
+        self.nodes += 1
+        self.ops.node(self.nodes, *map(float, point))
+        return self.nodes
+
+    def beam(self, a: int, b: int, properties: Sequence[float]) -> None:
+        self.elements += 1
+        self.ops.element("elasticBeamColumn", self.elements, a, b, *properties, 1)
+
+    def chain(self, tags: Sequence[int], properties: Sequence[float]) -> None:
+        for a, b in pairwise(tags):
+            self.beam(a, b, properties)
+
+    def position(self, tag: int) -> Array:
+        return np.add(self.ops.nodeCoord(tag), self.ops.nodeDisp(tag)[:3])
+
+    def analysis(self) -> None:
+        ops = self.ops
+        ops.system("UmfPack")
+        ops.numberer("RCM")
+        ops.constraints("Transformation")
+        ops.test("NormDispIncr", TOLERANCE, ITERATIONS)
+        ops.algorithm("Newton")
+
+    def step(self, increment: float, control: tuple[int, int] | None = None) -> bool:
+        """One load step (displacement control of ``control`` = (node, dof) if given)."""
+        ops = self.ops
+        if control:
+            ops.integrator("DisplacementControl", *control, increment)
+        else:
+            ops.integrator("LoadControl", increment)
+        ops.analysis("Static")
+        return self._solve(lambda: ops.analyze(1))
+
+    def _solve(self, analyze: Callable[[], int]) -> bool:
+        for algorithm in ALGORITHMS:
+            self.ops.algorithm(*algorithm)
+            if analyze() == 0:
+                return True
+        return False
+
+
+@dataclass(frozen=True)
+class RibbonState:
+    """One pinned ribbon at an end shortening: its chord ratio, midpoint rise (mm), the
+    force between its ends (N) and its nodes' positions ``(n, 3)`` (along x, rising in z)."""
+
+    chord_ratio: float
+    rise: float
+    force: float
+    shape: Array
+
+
+def pinned_ribbon(
+    length: float,
+    width: float,
+    material: Material,
+    chord_ratios: Sequence[float],
+    segments: int = FE_RIBBON_SEGMENTS,
+    imperfection: float = FE_IMPERFECTION,
+) -> list[RibbonState]:
+    """One ribbon, pinned at both ends, its ends pushed together to each of ``chord_ratios``
+    (descending) by displacement control, ``segments`` elements long, starting from a
+    half-sine of ``imperfection`` times its length out of the plane (towards +z).
+
+    One end is held in x, y and z, the other in y and z; both are free to turn about the
+    ribbon's soft axis (out of the plane) and held about the other two.
+    """
+    model = _Model()
+    ops = model.ops
+    xs = np.linspace(0.0, length, segments + 1)
+    tags = [model.node((x, 0.0, imperfection * length * np.sin(np.pi * x / length))) for x in xs]
+    model.chain(tags, section(width, material))
+    ops.fix(tags[0], 1, 1, 1, 1, 0, 0)
+    ops.fix(tags[-1], 0, 1, 1, 1, 0, 0)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(tags[-1], -1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    model.analysis()
+    most = length / (4 * segments)
+    # The first step no more than a few times the shortening the imperfection's own bow
+    # takes up (pi^2 w0^2 / 4L): a longer one lands Newton on the straight, squeezed branch.
+    step = min(most, np.pi**2 * (imperfection * length) ** 2 / length)
+    states, shortening = [], 0.0
+    for ratio in chord_ratios:
+        target = (1.0 - ratio) * length
+        while target - shortening > 1e-12 * length:
+            if model.step(-min(target - shortening, step), (tags[-1], 1)):
+                shortening, step = -ops.nodeDisp(tags[-1], 1), min(2.0 * step, most)
+            elif step > most / 2 ** (2 * HALVINGS):
+                step /= 2.0
+            else:
+                raise InfeasibleError(f"the pinned ribbon did not converge at chord ratio {1 - shortening / length:.4g}")
+        ops.reactions()
+        shape = np.array([model.position(tag) for tag in tags])
+        states.append(RibbonState(1.0 - shortening / length, float(shape[:, 2].max()),
+                                  abs(ops.nodeReaction(tags[0], 1)), shape))
+    ops.wipe()
+    return states
