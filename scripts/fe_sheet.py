@@ -281,7 +281,7 @@ def simulate(
         forces.append(float(sum(ops.nodeReaction(tag, 1) for tag in pulled_end)))
         rises, _ = _rises(model, layout)
         flat.append(rises < FLAT_RISE * layout.lengths)
-        sags.append(_sag(model, layout, centre[0]))
+        sags.append(_sag(model, layout))
     if damped and not model.step(0.0):  # the last state must be an equilibrium, not a viscous one
         ops.wipe()
         raise InfeasibleError(f"the finite-element simulation found no equilibrium at strain {eps:.4g}")
@@ -304,7 +304,7 @@ def _rises(model: _Model, layout: _Layout) -> tuple[Array, Array]:
     return np.linalg.norm(offsets, axis=1), offsets
 
 
-def _sag(model: _Model, layout: _Layout, x_middle: float) -> float:
+def _sag(model: _Model, layout: _Layout) -> float:
     points = np.array([model.position(tag) for tag in layout.ring])
     upper = layout.ring_points[:, 1] > np.median(layout.ring_points[:, 1])
     x, y = points[upper, 0], points[upper, 1]
