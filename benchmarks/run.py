@@ -1,6 +1,8 @@
-"""Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 5 x 10^4, 10^5 and 10^6 faces.
+"""Benchmark: kiri-inverse end to end on half ellipsoids of 10^4, 5 x 10^4, 10^5 and 10^6 faces,
+and the mechanics model's solve.
 
-    python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--out outputs/benchmark.md]
+    python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--mechanics-runs 3]
+                             [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -14,6 +16,12 @@ exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
   distance solver built on the whole mesh, and the distance it gives between the
   geodesic's end points;
 - prints a table with the ratios and the geodesic errors and writes it as Markdown.
+
+Then it times the mechanics model's solve (:func:`kiri_inverse.forward.mechanics.solve`,
+its default 160 chain segments, from the affine start; median of ``--mechanics-runs``) on
+the paper's 60 mm circle at strain 0.30 and the paper-like biconcave sheet at 1.0 (0.75 mm
+ribbons and boundary), and on the circle at 0.30 with ribbons 0.5 to 3 mm wide (the
+boundary ribbon 1.5 mm): how the solve's time grows with the number of ribbons.
 """
 
 from __future__ import annotations
@@ -86,6 +94,8 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3)
     parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmark.md")
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
+    parser.add_argument("--mechanics-runs", type=int, default=3,
+                        help="times each mechanics solve is run (median; 0 skips them; default 3)")
     parser.add_argument("--naive-runs", type=int, default=3,
                         help="times the baseline is built per size, between the command's runs (median; default 3)")
     args = parser.parse_args()
@@ -166,9 +176,45 @@ def main() -> None:
                 f"- {a['faces']} -> {b['faces']} faces (x{face_ratio:.1f}): time x{b['wall'] / a['wall']:.2f}, "
                 f"memory x{b['peak'] / a['peak']:.2f}"
             )
+    if args.mechanics_runs > 0:
+        lines += ["", *mechanics_lines(args.mechanics_runs)]
     text = "\n".join(lines) + "\n"
     print(text)
     args.out.write_text(text)
+
+
+def mechanics_lines(runs: int) -> list[str]:
+    """The mechanics solves' table (Markdown lines): seconds (median of ``runs``) and what
+    each solution is (ribbons, how many taut, energy, reaction force)."""
+    from kiri_inverse.fabrication.material import material
+    from kiri_inverse.fabrication.pattern import make_pattern
+    from kiri_inverse.fabrication.ribbons import Ribbons
+    from kiri_inverse.forward.mechanics import solve
+    from kiri_inverse.forward.primitives import biconcave, paper_biconcave, precursor_outline
+
+    stock = material()
+    circle, paper = precursor_outline("circle:60"), biconcave(*paper_biconcave())
+    spec = paper_biconcave()
+    cases = [(f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}", paper, 1.0, 0.75, 0.75)]
+    cases += [("circle:60", circle, 0.30, ribbon, 1.5) for ribbon in (0.5, 0.75, 1.0, 1.5, 2.0, 3.0)]
+    lines = [
+        "Mechanics model, one solve from the affine start (160 chain segments; median of "
+        f"{runs}):",
+        "",
+        "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | solve (s) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, outline, eps, width, boundary in cases:
+        pattern = make_pattern(outline, width, boundary)
+        seconds = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            solution = solve(pattern.boundary, pattern.stations, eps, Ribbons(stock, width, boundary))
+            seconds.append(time.perf_counter() - start)
+        lines.append(f"| {name} | {eps:.2f} | {width:g} / {boundary:g} | {len(pattern.stations)} | {solution.taut} | "
+                     f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {statistics.median(seconds):.3f} |")
+        print(lines[-1], file=sys.stderr)
+    return lines
 
 
 def _machine() -> str:

@@ -331,3 +331,21 @@ def test_the_papers_biconcave_sample_turns_its_edges_straight_at_the_papers_crit
     assert above.taut == 0  # the centre ribbon is the last to buckle, just past the critical strain
     with pytest.raises(InfeasibleError):
         critical_strain(pattern.boundary, pattern.stations, (0.5, 0.8), Ribbons(PET, 0.75, 0.75), segments=80)
+
+
+@pytest.mark.slow
+def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_they_widen():
+    # A sanity check of benchmarks/run.py's table, not of the model: one row for the
+    # biconcave sheet, six for the circle's ribbon widths, whose ribbon count falls as they widen.
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location("benchmark", Path(__file__).parents[2] / "benchmarks" / "run.py")
+    benchmark = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(benchmark)
+    rows = [line.split(" | ") for line in benchmark.mechanics_lines(1) if line.startswith("| circle") or
+            line.startswith("| biconcave")]
+    assert [row[0] for row in rows] == ["| biconcave:40x48.33:21.04"] + ["| circle:60"] * 6
+    ribbons = [int(row[3]) for row in rows[1:]]
+    assert ribbons == sorted(ribbons, reverse=True) and ribbons[3] == len(make_pattern(precursor_outline("circle:60"), 1.5, 1.5).stations)
+    assert all(float(row[-1].rstrip(" |")) > 0 for row in rows)
