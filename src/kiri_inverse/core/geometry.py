@@ -288,7 +288,7 @@ def merge_vertices(
     first, group = group_rows(grid)
     remap = np.full(len(vertices), -1, dtype=np.intp)
     remap[index] = group
-    return points[first], remap[faces]
+    return points[first], np.take(remap, faces)
 
 
 class Topology(NamedTuple):

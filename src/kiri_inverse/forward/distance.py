@@ -70,7 +70,7 @@ class Surface:
 
         self._vertices = np.ascontiguousarray(vertices, dtype=np.float64)
         self._faces = np.ascontiguousarray(faces, dtype=np.int64)
-        self.triangles = self._vertices[self._faces]
+        self.triangles = np.take(self._vertices, self._faces, axis=0)
         self.samples = sample_surface(self.triangles, samples, seed) if samples else np.empty((0, 3))
         self._tree = igl.AABB()
         self._tree.init(self._vertices, self._faces)

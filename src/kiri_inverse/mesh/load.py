@@ -84,7 +84,7 @@ def _largest_component(
     if count == 1:
         return np.ones(len(faces), dtype=bool), 1
     face_label = label[faces[:, 0]]
-    sizes = np.bincount(face_label, weights=doubled_areas(vertices[faces]))
+    sizes = np.bincount(face_label, weights=doubled_areas(np.take(vertices, faces, axis=0)))
     return face_label == np.argmax(sizes), int(np.count_nonzero(np.bincount(face_label)))
 
 
@@ -169,7 +169,7 @@ def _clean(
     merged = n_used - len(vertices)
     span = float(np.ptp(vertices, axis=0).max()) or 1.0
     n_faces = len(faces)
-    doubled_area = doubled_areas(vertices[faces])
+    doubled_area = doubled_areas(np.take(vertices, faces, axis=0))
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
     keep &= (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 2] != faces[:, 0])
     if not keep.all():
