@@ -192,14 +192,14 @@ def mechanics_lines(runs: int) -> list[str]:
     from kiri_inverse.forward.mechanics import solve
     from kiri_inverse.forward.primitives import biconcave, paper_biconcave, precursor_outline
 
-    stock = material()
-    circle, paper = precursor_outline("circle:60"), biconcave(*paper_biconcave())
-    spec = paper_biconcave()
-    cases = [(f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}", paper, 1.0, 0.75, 0.75)]
+    import inspect
+
+    stock, spec, circle = material(), paper_biconcave(), precursor_outline("circle:60")
+    cases = [(f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}", biconcave(*spec), 1.0, 0.75, 0.75)]
     cases += [("circle:60", circle, 0.30, ribbon, 1.5) for ribbon in (0.5, 0.75, 1.0, 1.5, 2.0, 3.0)]
+    segments = inspect.signature(solve).parameters["segments"].default
     lines = [
-        "Mechanics model, one solve from the affine start (160 chain segments; median of "
-        f"{runs}):",
+        f"Mechanics model, one solve from the affine start ({segments} chain segments; median of {runs}):",
         "",
         "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | solve (s) |",
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
