@@ -139,7 +139,7 @@ class ForwardDesign:
         coloured by its Gaussian curvature; the sheet as cut at scale with the side each
         ribbon pops to; the summary."""
         from ..io.colours import colour_scale, signed_colours
-        from ..io.html import ColourBar, SceneMesh, write_html
+        from ..io.html import ColourBar, SceneMesh, html_text, write_html
 
         sheet, pops = self.cut_sheet()
         gaussian = np.nan_to_num(self.curvature.gaussian)
@@ -147,8 +147,8 @@ class ForwardDesign:
         meshes = [SceneMesh("predicted", "predicted shape, by its Gaussian curvature K", self.predicted.vertices,
                             self.predicted.faces, signed_colours(gaussian, top))]
         bar = ColourBar("Gaussian curvature K (1/mm^2)", -top, top, signed_colours(np.linspace(-top, top, 11), top))
-        write_html(path, f"{self.source} at strain {self.strain:.3f}: the predicted shape", meshes, bar, sheet, pops,
-                   self.summary())
+        write_html(path, html_text(f"{self.source} at strain {self.strain:.3f}: the predicted shape", meshes, bar,
+                                   sheet, pops, self.summary()))
 
     def write_preview(self, path: PathLike) -> None:
         """Draw the precursor, the shape coloured by K, and its three views as PNG."""

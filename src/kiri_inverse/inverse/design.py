@@ -221,7 +221,7 @@ class Design:
         surface in 3D, the latter coloured by its distance to the target; the flat pattern
         at scale with the side each ribbon pops to; the summary and the warnings."""
         from ..io.colours import colour_map
-        from ..io.html import ColourBar, SceneMesh, write_html
+        from ..io.html import ColourBar, SceneMesh, html_text, write_html
         from ..io.printout import predicted_pops
 
         deviation = self.deviation()
@@ -231,8 +231,9 @@ class Design:
                   SceneMesh("predicted", "predicted, by its distance to the target", self.predicted.vertices,
                             self.predicted.faces, colour_map(deviation, top))]
         bar = ColourBar("predicted -> target (mm)", 0.0, top, colour_map(np.linspace(0.0, top, 11), top))
-        write_html(path, f"{self.sheet.extras.name}: the designed sheet", meshes, bar, self.sheet,
-                   predicted_pops(self.predicted, self.pattern, self.sheet), self.summary(), self.warnings)
+        write_html(path, html_text(f"{self.sheet.extras.name}: the designed sheet", meshes, bar, self.sheet,
+                                   predicted_pops(self.predicted, self.pattern, self.sheet), self.summary(),
+                                   self.warnings))
 
 
 def design(

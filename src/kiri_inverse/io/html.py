@@ -122,18 +122,8 @@ as such); under it, the side each ribbon pops to when stretched:
 """
 
 
-def write_html(
-    path: str | os.PathLike[str],
-    title: str,
-    meshes: Sequence[SceneMesh],
-    colour_bar: ColourBar,
-    sheet: Sheet,
-    pops: tuple[npt.ArrayLike, npt.ArrayLike],
-    summary: str,
-    warnings: Sequence[str] = (),
-) -> None:
-    """Write :func:`html_text` of the same arguments to ``path``, atomically."""
-    text = html_text(title, meshes, colour_bar, sheet, pops, summary, warnings)
+def write_html(path: str | os.PathLike[str], text: str) -> None:
+    """Write a page (:func:`html_text`) to ``path``, atomically."""
     atomic_write(path, lambda temporary: Path(temporary).write_text(text, encoding="utf-8"))
 
 
