@@ -26,6 +26,8 @@ from kiri_inverse.forward.models import predict
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ("droplet", "vase", "spheroid")
+#: The models the designs are checked under (the fe reference has a table of its own).
+CHECKED = MODELS[:2]
 #: The targets of the second table.
 WIDTH_TARGETS = ("droplet", "vase")
 #: (boundary ribbon width, cut pitch) in mm for the second table.
@@ -53,7 +55,7 @@ def main() -> None:
             start = time.perf_counter()
             made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
             seconds = time.perf_counter() - start
-            cells = [name, method, f"{made.eps_re:.3f}", *(distances(made, model) for model in MODELS)]
+            cells = [name, method, f"{made.eps_re:.3f}", *(distances(made, model) for model in CHECKED)]
             rows.append(cells)
             print(f"{' | '.join(cells)}  ({seconds:.0f} s)", flush=True)  # noqa: T201
     widths = []
@@ -66,7 +68,7 @@ def main() -> None:
                 cells.append(distances(made, "mechanics"))
             widths.append(cells)
             print(" | ".join(cells), flush=True)  # noqa: T201
-    header = ["target", "method", "eps_re", *(f"checked, {model}" for model in MODELS)]
+    header = ["target", "method", "eps_re", *(f"checked, {model}" for model in CHECKED)]
     lines = [
         "# Inverse designs checked under both forward models",
         "",

@@ -57,7 +57,7 @@ __all__ = [
 #: The ways a precursor can be found (``design(method=...)``; the first is the default).
 METHODS = ("eq4", "isometric", "tuned")
 #: The forward models (``model=...``; the first is the default).
-MODELS = ("affine", "mechanics")
+MODELS = ("affine", "mechanics", "fe")
 #: The sheet material's preset (:data:`kiri_inverse.fabrication.material.MATERIALS`).
 MATERIAL = "pet"
 #: Grip tab length along the stretch, and the laser's kerf (mm).

@@ -30,7 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = Parser(
         prog=f"{PROG} forward",
         description="Predict the shape a precursor takes when stretched by a strain (the affine "
-        "model, or with --model mechanics the mechanics one), with its curvature. PRECURSOR is a "
+        "model, or with --model mechanics or fe another), with its curvature. PRECURSOR is a "
         "DXF written by kiri-inverse, a primitive: circle:D, ellipse:WxH, rectangle:WxH, "
         "biconcave:WxH:R (mm), or a combinatorial layout (.json, see examples/).",
     )
@@ -41,8 +41,10 @@ def build_parser() -> argparse.ArgumentParser:
                         "+ (up) or -, repeated along the ribbons (default: all +)")
     parser.add_argument("--dxf", metavar="FILE.dxf", help="for a layout: also write its cut file")
     parser.add_argument("--model", choices=MODELS, default=MODELS[0],
-                        help="forward model (default affine; mechanics: inextensible boundary, elastica ribbons)")
-    parser.add_argument("--material", choices=list(MATERIALS), default=MATERIAL, help="for the mechanics model")
+                        help="forward model (default affine; mechanics: inextensible boundary, elastica ribbons; "
+                        "fe: the sheet as cut, finite elements, the fe extra, minutes)")
+    parser.add_argument("--material", choices=list(MATERIALS), default=MATERIAL,
+                        help="for the mechanics and fe models")
     parser.add_argument("-o", "--output", metavar="SHAPE", help="the predicted shape: .stl, or .ply/.glb coloured "
                         "by Gaussian curvature (default: PRECURSOR's name with -shape.stl, here)")
     parser.add_argument("--report", metavar="FILE.json", help="also write the shape's figures as JSON")

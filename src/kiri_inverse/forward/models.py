@@ -1,8 +1,10 @@
 """The forward models by name: the shape a cut pattern takes at a strain.
 
 ``affine`` (:func:`kiri_inverse.forward.affine.forward`: every ribbon the elastica of one
-chord ratio) or ``mechanics`` (:func:`kiri_inverse.forward.mechanics.solve`: an
-inextensible boundary ribbon and elastica ribbons in equilibrium).
+chord ratio), ``mechanics`` (:func:`kiri_inverse.forward.mechanics.solve`: an
+inextensible boundary ribbon and elastica ribbons in equilibrium) or ``fe``
+(:func:`kiri_inverse.forward.fe_sheet.simulate`: the sheet as cut, every strip a chain of
+corotational beams, clamped at its grip tabs; the ``fe`` extra).
 """
 
 from __future__ import annotations
@@ -12,11 +14,12 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from ..defaults import MODELS
+from ..defaults import MODELS, TAB_LENGTH
 from ..errors import OptionError
 from ..fabrication.material import Material
 from ..fabrication.material import material as preset
 from ..fabrication.ribbons import Ribbons
+from ..fabrication.sheet import default_tab_width, tab_outlines
 from ..validate import one_of
 from .affine import Predicted, forward
 
@@ -42,22 +45,33 @@ def predict(
 ) -> Predicted:
     """The shape ``pattern`` takes at strain ``eps`` under the forward ``model``.
 
-    ``material`` matters to the mechanics model only (default PET 127 um); ``pop`` (+1 or
-    -1 per ribbon, the side it pops to) to the affine model only.
+    ``material`` matters to the mechanics and fe models (default PET 127 um); ``pop`` (+1
+    or -1 per ribbon, the side it pops to) to the affine model and the fe model (which
+    seeds each ribbon's buckling on that side). The fe model clamps the sheet where the
+    cut file's grip tabs are (their default size).
 
     Raises
     ------
     OptionError
-        An unknown model, or ribbons popped down under the mechanics model.
+        An unknown model, ribbons popped down under the mechanics model, or the fe model
+        without its engine.
     InfeasibleError
-        A strain the precursor does not take.
+        A strain the precursor does not take, or an fe run that does not converge (the
+        message gives the strain it reached).
     """
     one_of(model, MODELS, "model")
+    ribbons = Ribbons(material or preset(), pattern.ribbon_width, pattern.boundary_width)
+    if model == "fe":
+        from .fe_sheet import simulate  # imports OpenSeesPy
+
+        boundary = pattern.boundary
+        middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
+        clamps = tab_outlines(boundary, pattern.boundary_width, default_tab_width(boundary), TAB_LENGTH, middle)
+        return simulate(boundary, pattern.stations, eps, ribbons, clamps, pop=pop).predicted
     if model == "mechanics":
         from .mechanics import solve  # imports scipy.optimize
 
         if pop is not None and np.any(np.asarray(pop) < 0):
             raise OptionError("the mechanics model pops every ribbon up", parameter="pop")
-        ribbons = Ribbons(material or preset(), pattern.ribbon_width, pattern.boundary_width)
         return solve(pattern.boundary, pattern.stations, eps, ribbons).predicted
     return forward(pattern.boundary, pattern.stations, eps, pop=pop)

@@ -168,9 +168,10 @@ def forward_summary(result: ForwardDesign) -> str:
         f"{len(result.predicted.stations)} ribbons)",
         f"strain      {result.strain:.4f} (the precursor takes up to {result.strain_limit:.4f}); "
         f"{result.model} model: r = {result.predicted.r:.4f}, k = {result.predicted.k:.4f}"
-        + (" (means over the ribbons)" if result.model == "mechanics" else ""),
-        *([f"force       {result.predicted.force:.4f} N between the clamps (the energy's derivative by their "
-           "separation)"] if result.predicted.force is not None else []),
+        + (" (means over the ribbons)" if result.model != "affine" else ""),
+        *([f"force       {result.predicted.force:.4f} N between the clamps ("
+           + ("the energy's derivative by their separation)" if result.model == "mechanics" else
+              "the moving grip's reaction)")] if result.predicted.force is not None else []),
         f"curvature   K at C = {c.centre_gaussian:.3e} /mm^2 ({sign}), K a^2 = "
         f"{c.normalized_centre_gaussian:.4f}, H at C = {c.centre_mean:.4f} /mm",
         f"Gauss-Bonnet  int K dA {c.integral_gaussian:.4f} + int k_g ds {c.integral_geodesic:.4f} + corners "

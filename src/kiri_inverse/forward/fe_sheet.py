@@ -1,39 +1,38 @@
-"""An experiment, not yet a forward model: the whole sheet as cut, simulated by the
-finite-element engine (:mod:`kiri_inverse.forward.fe`), pulled at its grip tabs.
+"""The sheet as cut, simulated by the finite-element engine (:mod:`kiri_inverse.forward.fe`)
+and pulled at its grip tabs: the ``fe`` forward model.
 
 The boundary ribbon is a chain of beams along its centre line (the outline offset inward
 by b / 2), each discrete ribbon one along its station from the boundary ribbon's inner
-edge to the other (the cut's length), joined to the centre line by an element RIGID times
-stiffer; the boundary ribbon's nodes under the grip tabs
-(:func:`kiri_inverse.fabrication.sheet.tab_outlines`) are clamped, at one end fixed, at
-the other moved along x in load steps; each ribbon starts from a half-sine out of the
-plane on the side it should pop to. Where Newton fails at a quarter of the nominal step,
-a viscous step is tried (DAMPING). docs/DEVELOPMENT.md says what it does on the paper's
-circle and why it is not a reference yet.
+edge to the other (the cut's length), joined to the centre line by an element
+:data:`RIGID` times stiffer; the boundary ribbon's nodes under the grip tabs
+(:func:`kiri_inverse.fabrication.sheet.tab_outlines`) are clamped: at the low-x end held,
+at the other tied rigidly to one grip node that moves along x only. Each ribbon starts
+from a half-sine out of the plane on the side it should pop to. The grip's travel is
+followed by displacement control (Newton from the tangent's prediction, the step doubled
+while it converges, halved when it does not); a run that does not reach the strain asked
+raises, with the strain it reached, and gives no shape.
 
-    python scripts/fe_sheet.py circle:60 0.3        # a primitive, a strain
+Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference): the paper's
+60 mm circle is followed to a strain of 0.238, where the path meets an instability of the
+tallest ribbons (a negative eigenvalue of the tangent, their in-plane sway), short of the
+paper's 0.30.
 """
 
 from __future__ import annotations
 
-import sys
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from kiri_inverse.core.elastica import moduli_from_chord_ratios
-from kiri_inverse.core.geometry import chords
-from kiri_inverse.defaults import FE_IMPERFECTION, MIN_CUT, RIBBON_SAMPLES, TAB_LENGTH
-from kiri_inverse.errors import InfeasibleError
-from kiri_inverse.fabrication.material import Material, material
-from kiri_inverse.fabrication.pattern import make_pattern
-from kiri_inverse.fabrication.sheet import default_tab_width, tab_outlines
-from kiri_inverse.forward.affine import Predicted, close_ends
-from kiri_inverse.forward.fe import HALVINGS, _Model, section
-from kiri_inverse.forward.primitives import precursor_outline
+from ..core.elastica import moduli_from_chord_ratios
+from ..core.geometry import chords
+from ..defaults import FE_IMPERFECTION, RIBBON_SAMPLES
+from ..errors import InfeasibleError
+from ..fabrication.ribbons import Ribbons
+from .affine import Predicted, close_ends
+from .fe import TOLERANCE, _Model, section
 
 Array = npt.NDArray[np.float64]
 
@@ -41,32 +40,31 @@ Array = npt.NDArray[np.float64]
 RIGID = 100.0
 #: A ribbon whose rise is below this share of its length counts as still flat.
 FLAT_RISE = 0.02
-#: The viscous step: damping per node, the vanishing mass that carries it, sub-steps.
-DAMPING, MASS, SUBSTEPS = 1e-5, 1e-12, 20
 #: Load steps to the strain, largest element along the boundary ribbon (mm), elements per ribbon.
-STEPS, ELEMENT, SEGMENTS = 20, 1.0, 16
+STEPS, ELEMENT, SEGMENTS = 40, 2.0, 8
+#: Newton's iterations at a step: more let it wander to another branch of the path (at 40
+#: a step of the paper's circle at strain 0.055 landed where the grip's force is 18 % lower).
+SHEET_ITERATIONS = 20
+#: How many times a step may be halved before the run gives up.
+HALVINGS = 10
 
 
 class _SheetModel(_Model):
-    """The engine's model with a viscous step for crossing snaps."""
+    """The engine's model with a grip node: the tab's clamped nodes tied rigidly to it."""
 
-    masses = False
+    grip = 0
 
-    def damped_step(self, increment: float, substeps: int) -> bool:
-        """One load step as a viscous flow instead of a sequence of equilibria: every node
-        held back by ``DAMPING`` per unit speed with a vanishing mass (the way static
-        stabilisation works in Abaqus); static steps after it take the viscous forces away."""
-        ops = self.ops
-        if not self.masses:
-            for tag in range(1, self.nodes + 1):
-                ops.mass(tag, *([MASS] * 6))
-            self.masses = True
-        ops.rayleigh(DAMPING / MASS, 0.0, 0.0, 0.0)
-        ops.integrator("Newmark", 0.5, 0.25)
-        ops.analysis("Transient")
-        done = self._solve(lambda: ops.analyze(substeps, increment / substeps))
-        ops.rayleigh(0.0, 0.0, 0.0, 0.0)
-        return done
+    def analysis(self) -> None:
+        super().analysis()
+        self.ops.test("NormDispIncr", TOLERANCE, SHEET_ITERATIONS)
+        # The grip is a retained node with fixities of its own: OpenSees's transformation
+        # of the constraints ignores them (the tied nodes then stay put), Lagrange
+        # multipliers do not.
+        self.ops.constraints("Lagrange")
+
+    def pull(self, increment: float) -> bool:
+        """One step of the grip's travel along x (mm) by displacement control."""
+        return self.step(increment, (self.grip, 1))
 
 
 @dataclass(frozen=True)
@@ -127,9 +125,20 @@ class _Layout:
     stations: Array
 
 
-def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbon_width: float, boundary_width: float,
-             material: Material, pop: Array, element: float, segments: int, imperfection: float) -> _Layout:
+def _gripped(tab: Array, boundary_width: float):  # a shapely Polygon
+    """Where a grip tab holds the boundary ribbon's centre line: the tab grown by half the
+    ribbon's width (the tab holds every section of the ribbon it reaches; at a pointed end
+    the centre line lies farther in than the tab's overlap with the outline)."""
+    from shapely.geometry import Polygon
+
+    return Polygon(tab).buffer(0.5 * boundary_width)
+
+
+def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbons: Ribbons, clamps: Sequence[Array],
+             pop: Array, element: float, segments: int, imperfection: float) -> _Layout:
     from shapely.geometry import LinearRing, Point, Polygon
+
+    ribbon_width, boundary_width, material = ribbons.ribbon_width, ribbons.boundary_width, ribbons.material
 
     sheet = Polygon(boundary)
     if not sheet.exterior.is_ccw:
@@ -150,7 +159,16 @@ def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbon_width:
     perimeter = ring_line.length
     roots = np.array([[ring_line.project(Point(u, y)) for y in (lo, hi)]
                       for u, lo, hi in zip(stations, low_c, high_c, strict=True)]).reshape(-1, 2)
+    # And where the ring enters, crosses the middle of and leaves each grip tab's hold: a
+    # round end overlaps its tab by a fraction of the ring's width, less than an element.
+    held = [ring_line.intersection(_gripped(tab, boundary_width)) for tab in clamps]
+    pieces = [piece for part in held for piece in getattr(part, "geoms", [part]) if piece.length > 0]
+    ends = [ring_line.project(Point(c)) for piece in pieces
+            for c in (piece.coords[0], piece.interpolate(0.5, normalized=True).coords[0], piece.coords[-1])]
     marks = np.unique(np.concatenate([roots.ravel(), [0.0]]))
+    ends = np.array(ends) % perimeter
+    ends = ends[np.abs(ends[:, None] - marks[None, :]).min(axis=1) > 0.1 * element] if ends.size else ends
+    marks = np.unique(np.concatenate([marks, ends]))
     spans = np.diff(np.append(marks, perimeter))
     params = np.concatenate([m + np.arange(n) * s / n for m, s, n in
                              zip(marks, spans, np.maximum(1, np.ceil(spans / element - 1e-9)).astype(int), strict=True)])
@@ -184,9 +202,7 @@ def simulate(
     boundary: Array,
     stations: Array,
     eps: float,
-    ribbon_width: float,
-    boundary_width: float,
-    material: Material,
+    ribbons: Ribbons,
     clamps: Sequence[Array],
     pop: npt.ArrayLike | None = None,
     steps: int = STEPS,
@@ -203,13 +219,16 @@ def simulate(
         The precursor boundary Gamma^P (the outline as cut, mm).
     stations : (q,) float
         x of the discrete ribbons' centre lines, in the frame of ``boundary``.
+    ribbons : Ribbons
+        The material and the widths of the discrete and the boundary ribbons.
     clamps : two (p, 2) float
         The grip tabs' outlines at the low-x and high-x ends: the boundary ribbon's nodes
         inside them are clamped.
     pop : (q,) float, optional
         The side each ribbon is seeded to buckle to (+1 up, -1 down); default all up.
     steps : int
-        Load steps to ``eps`` (each halved, up to :data:`HALVINGS` times, when Newton fails).
+        Steps of the grip's travel to ``eps`` at most (each halved, up to :data:`HALVINGS`
+        times, when Newton fails).
     element : float
         Largest element along the boundary ribbon (mm).
     segments : int
@@ -223,7 +242,7 @@ def simulate(
         A strain that is not positive, a clamp that holds no node, or a run that does not
         converge (the message gives the strain reached); no shape is returned then.
     """
-    from shapely.geometry import Point, Polygon
+    from shapely.geometry import Point
 
     boundary = np.asarray(boundary, dtype=float)
     order = np.argsort(stations)
@@ -233,58 +252,51 @@ def simulate(
         raise InfeasibleError(f"strain {eps:.4g} is not positive")
     model = _SheetModel()
     ops = model.ops
-    layout = _lay_out(model, boundary, stations, ribbon_width, boundary_width, material, pop, element, segments,
-                      imperfection)
+    layout = _lay_out(model, boundary, stations, ribbons, clamps, pop, element, segments, imperfection)
     x_low, x_high = boundary[:, 0].min(), boundary[:, 0].max()
     span = x_high - x_low
     held = []
     for outline in clamps:
-        tab = Polygon(outline).buffer(1e-9 * span)
+        tab = _gripped(outline, ribbons.boundary_width).buffer(1e-9 * span)
         held.append([tag for tag, p in zip(layout.ring, layout.ring_points, strict=True) if tab.contains(Point(p))])
         if not held[-1]:
             raise InfeasibleError("a grip tab holds no part of the boundary ribbon")
     fixed_end, pulled_end = sorted(held, key=lambda tags: ops.nodeCoord(tags[0], 1))
     for tag in fixed_end:
         ops.fix(tag, 1, 1, 1, 1, 1, 1)
+    model.grip = model.node(np.mean([ops.nodeCoord(tag) for tag in pulled_end], axis=0))
+    ops.fix(model.grip, 0, 1, 1, 1, 1, 1)
     for tag in pulled_end:
-        ops.fix(tag, 0, 1, 1, 1, 1, 1)
+        ops.rigidLink("beam", model.grip, tag)
     ops.timeSeries("Linear", 1)
     ops.pattern("Plain", 1, 1)
-    for tag in pulled_end:
-        ops.sp(tag, 1, eps * span)
+    ops.load(model.grip, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the load factor is the grip's force (N)
     model.analysis()
 
     centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
     strains, forces, flat, sags = [0.0], [0.0], [np.zeros(len(layout.stations), bool)], [float("nan")]
-    nominal = 1.0 / steps
+    travel = eps * span
+    nominal = travel / steps
     # As for one ribbon (pinned_ribbon), the first step small against the imperfection's bow.
     shortest = float(np.min(layout.lengths))
-    first = np.pi**2 * (imperfection * shortest) ** 2 / shortest / (eps * span)
-    done, increment, damped = 0.0, min(nominal, first), 0
-    while done < 1.0 - 1e-12:
-        increment = min(increment, 1.0 - done)
-        if model.step(increment):
+    increment = min(nominal, np.pi**2 * (imperfection * shortest) ** 2 / shortest)
+    reached = 0.0
+    while travel - reached > 1e-9 * travel:
+        if model.pull(min(increment, travel - reached)):
             increment = min(2.0 * increment, nominal)
-        elif increment <= nominal / 4 and model.damped_step(increment, SUBSTEPS):
-            damped += 1
         elif increment > nominal / 2**HALVINGS:
             increment /= 2.0
             continue
         else:
             ops.wipe()
-            raise InfeasibleError(
-                f"the finite-element simulation did not converge past strain {done * eps:.4g} (asked {eps:.4g})"
-            )
-        done += increment
-        ops.reactions()
-        strains.append(done * eps)
-        forces.append(float(sum(ops.nodeReaction(tag, 1) for tag in pulled_end)))
+            raise InfeasibleError(f"the finite-element simulation did not converge past strain {reached / span:.4g}"
+                                  f" (asked {eps:.4g})")
+        reached = ops.nodeDisp(model.grip, 1)
+        strains.append(reached / span)
+        forces.append(float(ops.getLoadFactor(1)))
         rises, _ = _rises(model, layout)
         flat.append(rises < FLAT_RISE * layout.lengths)
         sags.append(_sag(model, layout))
-    if damped and not model.step(0.0):  # the last state must be an equilibrium, not a viscous one
-        ops.wipe()
-        raise InfeasibleError(f"the finite-element simulation found no equilibrium at strain {eps:.4g}")
     predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre)
     simulation = Simulation(predicted=predicted, strains=np.array(strains), forces=np.array(forces),
                             flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements)
@@ -356,26 +368,3 @@ def _resample(line: Array, samples: int) -> Array:
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
     t = np.linspace(0.0, s[-1], samples)
     return np.column_stack([np.interp(t, s, line[:, i]) for i in range(3)])
-
-
-def main(argv: Sequence[str]) -> None:
-    spec, eps = argv[0], float(argv[1])
-    ribbon_width = float(argv[2]) if len(argv) > 2 else 1.5
-    pattern = make_pattern(precursor_outline(spec), ribbon_width, min(ribbon_width, 1.5), MIN_CUT)
-    tabs = tab_outlines(pattern.boundary, pattern.boundary_width, default_tab_width(pattern.boundary),
-                        TAB_LENGTH, pattern.centre[1])
-    start = time.perf_counter()
-    try:
-        run = simulate(pattern.boundary, pattern.stations, eps, pattern.ribbon_width, pattern.boundary_width,
-                       material(), tabs)
-    except InfeasibleError as error:
-        print(f"{spec} at {eps:g}: {error} ({time.perf_counter() - start:.0f} s)")
-        return
-    shape = run.predicted
-    print(f"{spec} at {eps:g}: {run.nodes} nodes, {run.elements} elements, {time.perf_counter() - start:.0f} s; "
-          f"force {shape.force:.4f} N; largest rise {np.max(np.abs(shape.rises)):.2f} mm; "
-          f"z from {shape.vertices[:, 2].min():.2f} to {shape.vertices[:, 2].max():.2f} mm")
-
-
-if __name__ == "__main__":
-    main(sys.argv[1:])

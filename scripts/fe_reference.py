@@ -1,0 +1,171 @@
+"""The finite-element reference beside the affine and the mechanics models.
+
+    python scripts/fe_reference.py
+
+Writes outputs/fe-reference.md (the README's table between its generated markers):
+
+1. The paper's three basic precursors (circle 60 mm at 0.30, square 60 mm at 0.65, the
+   paper-like biconcave sheet at 1.47 with 0.75 mm ribbons): the strain the
+   finite-element run reaches, and at the paper's strain, or where the run stops short
+   of it at the largest multiple of 0.05 it reaches, each model's grip force, largest
+   rise, K at C and the sheet's lowest point.
+2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
+   each model's shape to the target (target -> shape RMS, shape -> target RMS, and the
+   largest of the two ways), as a share of the target's length.
+3. The mesh: the vase's Eq. 4 design under the fe model at the default mesh and at half
+   the element sizes.
+
+Every finite-element run is timed beside the mechanics model's solve of the same sheet.
+Takes about half an hour on two cores.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+
+from kiri_inverse import design
+from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS, TAB_LENGTH
+from kiri_inverse.errors import InfeasibleError
+from kiri_inverse.fabrication.ribbons import Ribbons
+from kiri_inverse.fabrication.sheet import default_tab_width, tab_outlines
+from kiri_inverse.forward import fe_sheet
+from kiri_inverse.forward.design import forward_design
+from kiri_inverse.forward.distance import Surface, compare
+from kiri_inverse.forward.models import predict
+from kiri_inverse.forward.primitives import paper_biconcave
+
+ROOT = Path(__file__).resolve().parents[1]
+#: The paper's basic precursors: (precursor, strain, ribbon and boundary ribbon width).
+BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
+         ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.47, 0.75))
+TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
+
+
+def table(header: list[str], rows: list[list[str]]) -> list[str]:
+    return ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |",
+            *("| " + " | ".join(row) + " |" for row in rows)]
+
+
+def reach(precursor: str, strain: float, width: float) -> float:
+    """The strain the fe model reaches on the way to ``strain`` (``strain`` itself when it
+    converges)."""
+    try:
+        forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe")
+    except InfeasibleError as error:
+        return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1])
+    return strain
+
+
+def basic_rows() -> list[list[str]]:
+    rows = []
+    for precursor, strain, width in BASIC:
+        start = time.perf_counter()
+        reached = reach(precursor, strain, width)
+        compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
+        cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
+        if compared <= 0:
+            rows.append(cells + ["-"] * 4)
+            continue
+        shapes = {model: forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
+                  for model in MODELS}
+        forces = " / ".join(f"{shapes[m].predicted.force:.3f}" for m in MODELS[1:])
+        rises = " / ".join(f"{np.max(np.abs(shapes[m].predicted.rises)):.2f}" for m in MODELS)
+        gauss = " / ".join(f"{shapes[m].curvature.normalized_centre_gaussian:+.3f}" for m in MODELS)
+        lowest = " / ".join(f"{shapes[m].predicted.vertices[:, 2].min():.2f}" for m in MODELS)
+        rows.append(cells + [forces, rises, gauss, lowest])
+        print(" | ".join(rows[-1]), f"({time.perf_counter() - start:.0f} s)", flush=True)  # noqa: T201
+    return rows
+
+
+def distance(made, model: str) -> tuple[str, float]:  # noqa: ANN001 - a Design
+    """The design's shape under ``model`` against its target, as the table prints it, and
+    the seconds the model took."""
+    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
+    start = time.perf_counter()
+    predicted = predict(made.pattern, made.eps_re, model, made.material)
+    seconds = time.perf_counter() - start
+    on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
+    d = compare(on_predicted, predicted.backbone, target, made.curves.backbone, made.target.length)
+    worst = max(d.to_predicted_max, d.to_target_max)
+    return (f"{100 * d.to_predicted_rms / d.length:.2f} ({100 * d.to_target_rms / d.length:.2f}; "
+            f"{100 * worst / d.length:.1f})"), seconds
+
+
+def design_rows() -> tuple[list[list[str]], list[str]]:
+    rows, times = [], []
+    for name in TARGETS:
+        for method in METHODS:
+            made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
+            cells, seconds = [name, method, f"{made.eps_re:.3f}"], {}
+            for model in MODELS:
+                try:
+                    text, seconds[model] = distance(made, model)
+                except InfeasibleError as error:
+                    text, seconds[model] = f"no shape: {error}", float("nan")
+                cells.append(text)
+            rows.append(cells)
+            times.append(f"{name} {method}: fe {seconds['fe']:.0f} s, mechanics {seconds['mechanics']:.2f} s")
+            print(" | ".join(cells), f"({times[-1]})", flush=True)  # noqa: T201
+    return rows, times
+
+
+def mesh_rows() -> list[list[str]]:
+    made = design(ROOT / "targets" / "vase.stl", method="eq4", check=False)
+    pattern = made.pattern
+    boundary = pattern.boundary
+    middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
+    clamps = tab_outlines(boundary, pattern.boundary_width, default_tab_width(boundary), TAB_LENGTH, middle)
+    ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
+    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
+    rows = []
+    for element, segments in ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS)):
+        start = time.perf_counter()
+        run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
+                                segments=segments)
+        seconds = time.perf_counter() - start
+        shape = run.predicted
+        on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
+        d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
+        rows.append([f"{element:g}", f"{segments}", f"{run.nodes}", f"{shape.force:.4f}",
+                     f"{np.max(np.abs(shape.rises)):.3f}", f"{100 * d.to_predicted_rms / d.length:.2f}",
+                     f"{seconds:.0f}"])
+        print(" | ".join(rows[-1]), flush=True)  # noqa: T201
+    return rows
+
+
+def main() -> None:
+    basic = basic_rows()
+    designs, times = design_rows()
+    mesh = mesh_rows()
+    lines = [
+        "The paper's basic precursors. Each figure is given affine / mechanics / fe (the force: "
+        "mechanics / fe, N); K at C as K a^2; the lowest point of the sheet below its clamps (mm). "
+        "Compared at the paper's strain, or at the largest multiple of 0.05 the fe run reaches:",
+        "",
+        *table(["precursor", "paper's strain", "fe reaches", "compared at", "force (N)", "largest rise (mm)",
+                "K a^2 at C", "lowest z (mm)"], basic),
+        "",
+        "The shipped designs: target -> shape RMS (shape -> target RMS; the largest of both ways), "
+        "% of the target's length:",
+        "",
+        *table(["target", "method", "eps_re", *(f"{model} model" for model in MODELS)], designs),
+        "",
+        "The fe model's mesh, on the vase's Eq. 4 design (largest element along the boundary ribbon, "
+        "elements a ribbon; distance as above, target -> shape RMS):",
+        "",
+        *table(["element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)", "seconds"], mesh),
+        "",
+        "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
+        "",
+    ]
+    text = "\n".join(lines)
+    print(text)  # noqa: T201
+    (ROOT / "outputs" / "fe-reference.md").write_text(text)
+
+
+if __name__ == "__main__":
+    main()
