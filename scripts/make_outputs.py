@@ -11,7 +11,8 @@ cut file, report, predicted surface, SVG and preview; the printed summary goes t
 targets in ``docs/METHOD.md``, those of the basic shapes and of the three design methods
 (from ``outputs/methods.md``, which ``scripts/compare_methods.py`` writes) and the paper's
 biconcave sample's critical strain (``outputs/critical-strain.md``, from
-``scripts/critical_strain.py``) in ``docs/FORWARD.md`` sit
+``scripts/critical_strain.py``) in ``docs/FORWARD.md``, and the finite-element reference's
+tables in the README (``outputs/fe-reference.md``, from ``scripts/fe_reference.py``) sit
 between ``<!-- generated: NAME -->`` and ``<!-- end generated -->`` and are written
 from those files alone; ``tests/test_documents.py`` keeps them equal to what :func:`tables`
 makes of ``outputs/*.json``, and the reports equal to what the code makes today.
@@ -53,7 +54,8 @@ SWEEP_TABLE_STRAINS = ("0.1", "0.3", "0.5", "1.4")
 #: The docs' generated blocks: where each table goes.
 BLOCKS = {"first-run": ROOT / "README.md", "shipped-targets": ROOT / "docs" / "METHOD.md",
           "basic-shapes": ROOT / "docs" / "FORWARD.md", "methods": ROOT / "docs" / "FORWARD.md",
-          "critical-strain": ROOT / "docs" / "FORWARD.md", "sweep": ROOT / "docs" / "FORWARD.md"}
+          "critical-strain": ROOT / "docs" / "FORWARD.md", "sweep": ROOT / "docs" / "FORWARD.md",
+          "fe-reference": ROOT / "README.md"}
 _BLOCK = re.compile(r"(<!-- generated: (?P<name>[a-z-]+) -->\n)(?P<body>.*?)(<!-- end generated -->)", re.S)
 
 
@@ -177,7 +179,8 @@ def tables(outputs: Path = OUTPUTS) -> dict[str, str]:
     return {"first-run": first_run(outputs), "shipped-targets": shipped_targets(outputs),
             "basic-shapes": basic_shapes(outputs), "methods": methods(outputs),
             "critical-strain": "\n" + (outputs / "critical-strain.md").read_text() + "\n",
-            "sweep": sweep_table(outputs)}
+            "sweep": sweep_table(outputs),
+            "fe-reference": "\n" + (outputs / "fe-reference.md").read_text() + "\n"}
 
 
 def blocks(text: str) -> dict[str, str]:

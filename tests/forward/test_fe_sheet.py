@@ -2,8 +2,8 @@
 pulled at its grip tabs.
 
 What these catch: a pull that does not reach the tied nodes (OpenSees's transformation of
-the constraints ignores the grip's own fixities: the sheet then stays flat and carries no
-force), a pull that reaches the clamp's nodes unevenly (the shape loses the mirror
+the constraints ignores the grip's own fixities: the sheet then stays flat, rises of
+0.01 mm and no force, and the run crawls for minutes), a pull that reaches the clamp's nodes unevenly (the shape loses the mirror
 symmetry of a symmetric sheet: clamped node by node with imposed displacements, the rises
 of a rectangle fell from 3.35 mm at the fixed end to 2.27 mm at the pulled one), a round
 end that its grip tab does not hold (the tab overlaps the outline by less than a ring

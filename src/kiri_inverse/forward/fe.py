@@ -11,8 +11,9 @@ material is linear elastic (E, nu, thickness of a
 What is validated, against closed forms (``tests/forward/test_fe.py``,
 ``scripts/fe_ribbon.py``, ``outputs/fe-ribbon.md``): one pinned ribbon
 (:func:`pinned_ribbon`), its Euler load and, past it, its rise, end force and shape
-against the elastica. The whole sheet as cut is not a forward model yet: see
-``docs/DEVELOPMENT.md`` (the finite-element reference) for where it stands.
+against the elastica. The whole sheet as cut is :mod:`kiri_inverse.forward.fe_sheet` (the
+``fe`` forward model); ``docs/DEVELOPMENT.md`` (the finite-element reference) says where
+it stands.
 
 OpenSeesPy is an optional extra: ``pip install -e ".[fe]"``.
 """
