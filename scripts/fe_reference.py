@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from compare_methods import table  # scripts/, the Markdown table of the designs' checks
 
 from kiri_inverse import design
 from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS, TAB_LENGTH
@@ -43,11 +44,6 @@ ROOT = Path(__file__).resolve().parents[1]
 BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
          ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.47, 0.75))
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
-
-
-def table(header: list[str], rows: list[list[str]]) -> list[str]:
-    return ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |",
-            *("| " + " | ".join(row) + " |" for row in rows)]
 
 
 def reach(precursor: str, strain: float, width: float) -> float:
