@@ -200,11 +200,11 @@ def forward_design(
         For a primitive, how it is cut (default 1.5 mm each); a DXF keeps its cuts.
     pop : (q,) float or str, optional
         +1 or -1 per ribbon: the side it pops to; or a string of + and -, repeated
-        along the ribbons (affine model only).
-    model : {"affine", "mechanics"}
+        along the ribbons (the affine and the fe models).
+    model : {"affine", "mechanics", "fe"}
         The forward model (:mod:`kiri_inverse.forward.models`).
     material : Material, optional
-        For the mechanics model (default PET 127 um).
+        For the mechanics and the fe models (default PET 127 um).
 
     Raises
     ------

@@ -97,7 +97,7 @@ class Design:
         The sheet material.
     strain : RibbonStrain
         Peak bending strain in the ribbons at eps_re: each ribbon's own under the mechanics
-        model when the check runs it, else with the design's elastica (G's k) for all.
+        or the fe model when the check runs it, else with the design's elastica (G's k) for all.
     rules : list of str
         The design rules the sheet was checked against.
     predicted : Predicted or None
@@ -150,7 +150,7 @@ class Design:
     @property
     def pull(self) -> float | None:
         """The pull between the clamps at ``eps_re`` (N) when the check ran the mechanics
-        model (its ``predicted.force``); None otherwise."""
+        or the fe model (its ``predicted.force``); None otherwise."""
         return None if self.predicted is None else self.predicted.force
 
     def deviation(self) -> npt.NDArray[np.float64]:
@@ -312,7 +312,7 @@ def design(
         the mechanics model's shape comes nearest the target
         (:mod:`kiri_inverse.inverse.tuned`; ~30 s on the shipped targets, and twice that
         with ``sheet_length``).
-    model : {"affine", "mechanics"}, optional
+    model : {"affine", "mechanics", "fe"}, optional
         The forward model of the check (:mod:`kiri_inverse.forward.models`); default
         ``mechanics`` for the ``tuned`` method (the model it was tuned under), ``affine``
         for the others. Not with ``check=False``.
@@ -394,7 +394,7 @@ def design(
             if on_target is not None:
                 with clock("forward"):
                     predicted = predict(pattern, precursor.eps_re, model, ribbons.material)
-                    if model == "mechanics":  # each ribbon bends by its own k there
+                    if model != "affine":  # each ribbon bends by its own k there
                         strain = ribbon_strain(predicted.lengths, predicted.stations + pattern.centre[0]
                                                + laid_out.offset[0], predicted.moduli, ribbons.material)
                 with clock("check"):

@@ -116,9 +116,9 @@ def design_summary(design: Design) -> str:
         f"boundary {design.pattern.boundary_width:g} mm)",
         f"clamps      {design.sheet.clamp_distance[0]:.2f} mm apart, stretched to "
         f"{design.sheet.clamp_distance[1]:.2f} mm"
-        + (f", pulled with {design.pull:.3f} N (mechanics model)" if design.pull is not None else ""),
+        + (f", pulled with {design.pull:.3f} N ({design.model} model)" if design.pull is not None else ""),
         f"material    {design.material.name}: peak bending strain {100 * design.strain.worst:.2f} % "
-        f"in the {'most bent' if design.model == 'mechanics' and design.predicted is not None else 'shortest'} "
+        f"in the {'most bent' if design.model != 'affine' and design.predicted is not None else 'shortest'} "
         f"ribbon ({design.strain.worst_length:.1f} mm), "
         f"{100 * design.strain.widest:.2f} % in the longest; allowable "
         f"{100 * design.strain.allowable:.2f} %" + ("  ** EXCEEDED **" if design.strain.exceeded else ""),
