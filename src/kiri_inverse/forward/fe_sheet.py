@@ -355,9 +355,10 @@ def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, forc
     loop = layout.outer - centre
     deformed = (outer - shift)[:, :2]
     vertices, faces = close_ends(rows_array, layout.stations - centre[0], loop, deformed, samples)
+    side = np.where(offsets[:, 2] < 0.0, -1.0, 1.0)  # the side each ribbon went, not its seed's
     return Predicted(
         vertices=vertices, faces=faces, stations=layout.stations - centre[0], lengths=layout.lengths,
-        rises=np.where(offsets[:, 2] < 0.0, -1.0, 1.0) * rises,  # the side it went, not the seed's tilts=np.arctan2(np.abs(offsets[:, 2]), offsets[:, 0]), backbone=middle,
+        rises=side * rises, tilts=np.arctan2(np.abs(offsets[:, 2]), offsets[:, 0]), backbone=middle,
         ribbons=rows_array, k=float(np.mean(k)), r=float(np.mean(np.minimum(ratios, 1.0))), eps=float(eps),
         moduli=k, force=float(force), pops=pop,
     )
