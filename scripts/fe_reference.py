@@ -29,10 +29,10 @@ import numpy as np
 from compare_methods import table  # scripts/, the Markdown table of the designs' checks
 
 from kiri_inverse import design
-from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS, TAB_LENGTH
+from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS
 from kiri_inverse.errors import InfeasibleError
 from kiri_inverse.fabrication.ribbons import Ribbons
-from kiri_inverse.fabrication.sheet import default_tab_width, tab_outlines
+from kiri_inverse.fabrication.sheet import default_tabs
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.design import forward_design
 from kiri_inverse.forward.distance import Surface, compare
@@ -98,13 +98,16 @@ def design_rows() -> tuple[list[list[str]], list[str]]:
             made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
             cells, seconds = [name, method, f"{made.eps_re:.3f}"], {}
             for model in MODELS:
+                start = time.perf_counter()
                 try:
                     text, seconds[model] = distance(made, model)
                 except InfeasibleError as error:
-                    text, seconds[model] = f"no shape: {error}", float("nan")
+                    text, seconds[model] = f"no shape: {error}", time.perf_counter() - start
                 cells.append(text)
             rows.append(cells)
-            times.append(f"{name} {method}: fe {seconds['fe']:.0f} s, mechanics {seconds['mechanics']:.2f} s")
+            given_up = "" if cells[-1].startswith(tuple("0123456789")) else " (to give up)"
+            times.append(f"{name} {method}: fe {seconds['fe']:.0f} s{given_up}, mechanics {seconds['mechanics']:.2f} s, "
+                         f"{seconds['fe'] / seconds['mechanics']:.0f}x")
             print(" | ".join(cells), f"({times[-1]})", flush=True)  # noqa: T201
     return rows, times
 
@@ -113,8 +116,7 @@ def mesh_rows() -> list[list[str]]:
     made = design(ROOT / "targets" / "vase.stl", method="eq4", check=False)
     pattern = made.pattern
     boundary = pattern.boundary
-    middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
-    clamps = tab_outlines(boundary, pattern.boundary_width, default_tab_width(boundary), TAB_LENGTH, middle)
+    clamps = default_tabs(boundary, pattern.boundary_width)
     ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
     target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
     rows = []

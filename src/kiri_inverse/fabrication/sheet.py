@@ -34,7 +34,7 @@ from ..validate import non_negative, positive
 from .engraving import glyph_paths, measure
 from .pattern import Pattern
 
-__all__ = ["TAB_OVERLAP", "Extras", "Sheet", "Text", "default_tab_width", "make_sheet", "tab_outlines"]
+__all__ = ["TAB_OVERLAP", "Extras", "Sheet", "Text", "default_tab_width", "default_tabs", "make_sheet", "tab_outlines"]
 
 #: How far a tab reaches into the sheet, as a share of the boundary ribbon's width.
 TAB_OVERLAP = 0.75
@@ -161,6 +161,13 @@ class Sheet:
 def default_tab_width(boundary: Array) -> float:
     """A tab's width when none is asked for: 60 % of the sheet's height, at most 30 mm."""
     return min(30.0, 0.6 * float(np.ptp(boundary[:, 1])))
+
+
+def default_tabs(boundary: Array, boundary_width: float) -> list[Array]:
+    """The grip tabs a cut file gets when none are asked for (:func:`tab_outlines` at the
+    default width and length, on the sheet's mid-line): where the fe model clamps it."""
+    middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
+    return tab_outlines(boundary, boundary_width, default_tab_width(boundary), TAB_LENGTH, middle)
 
 
 def tab_outlines(

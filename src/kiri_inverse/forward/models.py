@@ -14,12 +14,12 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from ..defaults import MODELS, TAB_LENGTH
+from ..defaults import MODELS
 from ..errors import OptionError
 from ..fabrication.material import Material
 from ..fabrication.material import material as preset
 from ..fabrication.ribbons import Ribbons
-from ..fabrication.sheet import default_tab_width, tab_outlines
+from ..fabrication.sheet import default_tabs
 from ..validate import one_of
 from .affine import Predicted, forward
 
@@ -64,10 +64,8 @@ def predict(
     if model == "fe":
         from .fe_sheet import simulate  # imports OpenSeesPy
 
-        boundary = pattern.boundary
-        middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
-        clamps = tab_outlines(boundary, pattern.boundary_width, default_tab_width(boundary), TAB_LENGTH, middle)
-        return simulate(boundary, pattern.stations, eps, ribbons, clamps, pop=pop).predicted
+        clamps = default_tabs(pattern.boundary, pattern.boundary_width)
+        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop).predicted
     if model == "mechanics":
         from .mechanics import solve  # imports scipy.optimize
 
