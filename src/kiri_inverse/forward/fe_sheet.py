@@ -4,18 +4,18 @@ and pulled at its grip tabs: the ``fe`` forward model.
 The boundary ribbon is a chain of beams along its centre line (the outline offset inward
 by b / 2), each discrete ribbon one along its station from the boundary ribbon's inner
 edge to the other (the cut's length), joined to the centre line by an element
-:data:`RIGID` times stiffer; the boundary ribbon's nodes under the grip tabs
-(:func:`kiri_inverse.fabrication.sheet.tab_outlines`) are clamped: at the low-x end held,
-at the other tied rigidly to one grip node that moves along x only. Each ribbon starts
-from a half-sine out of the plane on the side it should pop to. The grip's travel is
-followed by displacement control (Newton from the tangent's prediction, the step doubled
-while it converges, halved when it does not); a run that does not reach the strain asked
-raises, with the strain it reached, and gives no shape.
+:data:`RIGID` times stiffer; the boundary ribbon's nodes that the grip tabs reach
+(within b / 2 of :func:`kiri_inverse.fabrication.sheet.default_tabs`) are clamped: at the
+low-x end held, at the other tied rigidly to one grip node that moves along x only. Each
+ribbon starts from a half-sine out of the plane on the side it should pop to. The grip's
+travel is followed by displacement control (Newton from the tangent's prediction, the
+step doubled while it converges, halved when it does not); a run that does not reach the
+strain asked raises, with the strain it reached, and gives no shape.
 
-Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference): the paper's
-60 mm circle is followed to a strain of 0.238, where the path meets an instability of the
-tallest ribbons (a negative eigenvalue of the tangent, their in-plane sway), short of the
-paper's 0.30.
+Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference): it stops
+short of the paper's strains (the README's table says where); where the paper's circle
+stopped at 0.2385 the path met an instability of the tallest ribbons (a negative
+eigenvalue of the tangent, their in-plane sway).
 """
 
 from __future__ import annotations
