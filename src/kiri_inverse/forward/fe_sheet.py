@@ -222,8 +222,8 @@ def simulate(
     ribbons : Ribbons
         The material and the widths of the discrete and the boundary ribbons.
     clamps : two (p, 2) float
-        The grip tabs' outlines at the low-x and high-x ends: the boundary ribbon's nodes
-        inside them are clamped.
+        The grip tabs' outlines at the low-x and high-x ends: the boundary ribbon's
+        centre-line nodes within b / 2 of them are clamped.
     pop : (q,) float, optional
         The side each ribbon is seeded to buckle to (+1 up, -1 down); default all up.
     steps : int
