@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import stat
 import tempfile
 from collections.abc import Callable, Iterator, Sequence
@@ -35,6 +36,8 @@ MESH_FORMATS = (".stl", ".ply", ".glb")
 
 #: What a temporary file's name adds to its destination's: ``.NAME.XXXXXXXX.part``.
 _TEMPORARY_EXTRA = len("..XXXXXXXX.part")
+#: The signals that stop a run, held while a set of files is renamed into place.
+_STOPS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
 #: The files written inside :func:`output_set`, waiting for their rename: (temporary, path).
 _PENDING: ContextVar[list[tuple[str, Path]] | None] = ContextVar("pending_outputs", default=None)
 
@@ -177,15 +180,22 @@ def _commit(pending: list[tuple[str, Path]], no_clobber: bool) -> None:
             taken = [path for _, path in pending if os.path.lexists(path)]
             if taken:
                 raise OutputError(f"{taken[0]} exists already ({term('no_clobber')})")
-        for temporary, path in pending:
-            try:
-                if no_clobber:
-                    os.link(temporary, path)
-                    os.unlink(temporary)
-                else:
-                    os.replace(temporary, path)
-            except OSError as error:
-                raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
+        # The renames are one step: a stop (Ctrl-C, SIGTERM, SIGHUP) that comes during
+        # them is held until they are all done, or it would leave part of the new set
+        # beside part of the earlier one.
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+        try:
+            for temporary, path in pending:
+                try:
+                    if no_clobber:
+                        os.link(temporary, path)
+                        os.unlink(temporary)
+                    else:
+                        os.replace(temporary, path)
+                except OSError as error:
+                    raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
     finally:
         for handle in handles:
             os.close(handle)  # and with it the lock
