@@ -251,7 +251,9 @@ def test_no_combination_of_output_paths_loses_an_input_byte(kinds, tmp_path_fact
 @pytest.mark.slow
 def test_ctrl_c_on_a_large_target_never_crashes(tmp_path):
     """Ten Ctrl-Cs, spread over a 10^6-face target's run (its load, geodesic and check):
-    each ends with exit 130 and one line (or the run had finished), never a crash."""
+    each ends with exit 130 and one line (or the run had finished), never a crash. Past
+    the end of the command's work (on an idle machine the run is done before the last
+    Ctrl-Cs) the signal ends the interpreter as it ends any program, its files written."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("benchmark", ROOT / "benchmarks" / "run.py")
@@ -263,8 +265,10 @@ def test_ctrl_c_on_a_large_target_never_crashes(tmp_path):
         time.sleep(1.0 + 0.3 * i)
         run.send_signal(signal.SIGINT)
         _, err = run.communicate(timeout=300)
-        assert run.returncode in (0, 130), (i, run.returncode, err)
-        assert run.returncode == 0 or err == "kiri-inverse: interrupted; no output was left half-written\n"
+        finished = (run.returncode == -signal.SIGINT and "Traceback" not in err and (tmp_path / "x.dxf").exists()
+                    and (tmp_path / "x.json").exists())
+        assert run.returncode in (0, 130) or finished, (i, run.returncode, err)
+        assert run.returncode != 130 or err == "kiri-inverse: interrupted; no output was left half-written\n"
         assert not list(tmp_path.glob(".*.part"))
 
 
