@@ -46,28 +46,28 @@ BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
 
 
-def reach(precursor: str, strain: float, width: float) -> float:
-    """The strain the fe model reaches on the way to ``strain`` (``strain`` itself when it
-    converges)."""
+def reach(precursor: str, strain: float, width: float):  # -> (float, ForwardDesign | None)
+    """The strain the fe model reaches on the way to ``strain``, and its shape there when
+    it converges (``strain`` itself then)."""
     try:
-        forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe")
+        return strain, forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe")
     except InfeasibleError as error:
-        return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1])
-    return strain
+        return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1]), None
 
 
 def basic_rows() -> list[list[str]]:
     rows = []
     for precursor, strain, width in BASIC:
         start = time.perf_counter()
-        reached = reach(precursor, strain, width)
+        reached, fe_shape = reach(precursor, strain, width)
         compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
         cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
         if compared <= 0:
             rows.append(cells + ["-"] * 4)
             continue
-        shapes = {model: forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
-                  for model in MODELS}
+        shapes = {model: fe_shape if model == "fe" and fe_shape is not None else
+                  forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
+                  for model in MODELS}  # the fe run that reached the strain is not made twice
         forces = " / ".join(f"{shapes[m].predicted.force:.3f}" for m in MODELS[1:])
         rises = " / ".join(f"{np.max(np.abs(shapes[m].predicted.rises)):.2f}" for m in MODELS)
         gauss = " / ".join(f"{shapes[m].curvature.normalized_centre_gaussian:+.3f}" for m in MODELS)

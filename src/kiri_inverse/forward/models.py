@@ -60,16 +60,16 @@ def predict(
         message gives the strain it reached).
     """
     one_of(model, MODELS, "model")
+    if model == "affine":
+        return forward(pattern.boundary, pattern.stations, eps, pop=pop)
     ribbons = Ribbons(material or preset(), pattern.ribbon_width, pattern.boundary_width)
     if model == "fe":
         from .fe_sheet import simulate  # imports OpenSeesPy
 
         clamps = default_tabs(pattern.boundary, pattern.boundary_width)
         return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop).predicted
-    if model == "mechanics":
-        from .mechanics import solve  # imports scipy.optimize
+    from .mechanics import solve  # imports scipy.optimize
 
-        if pop is not None and np.any(np.asarray(pop) < 0):
-            raise OptionError("the mechanics model pops every ribbon up", parameter="pop")
-        return solve(pattern.boundary, pattern.stations, eps, ribbons).predicted
-    return forward(pattern.boundary, pattern.stations, eps, pop=pop)
+    if pop is not None and np.any(np.asarray(pop) < 0):
+        raise OptionError("the mechanics model pops every ribbon up", parameter="pop")
+    return solve(pattern.boundary, pattern.stations, eps, ribbons).predicted
