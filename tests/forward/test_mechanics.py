@@ -18,6 +18,7 @@ from kiri_inverse.forward.mechanics import (
     _chain,
     _ribbon_energy,
     critical_strain,
+    energy_hessian,
     energy_terms,
     force_curve,
     lateral_stiffness,
@@ -50,6 +51,45 @@ def test_gradient_matches_finite_differences(circle):
         assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
     turn = np.abs(np.diff(phi) - np.diff(chain.phi0))
     assert np.any(STIFF[0] * turn / chain.joints[1:-1] > LATERAL / chain.unbraced[1:-1])
+
+
+def test_hessian_matches_finite_differences_of_the_gradient(circle):
+    # Catches a wrong factor of the end joints (they turn by twice their segment's change),
+    # a wrong sign of the chords' curvature term, or the ribbons' d^2U/dc^2.
+    chain = centred_chain(circle)
+    rng = np.random.default_rng(2)
+    phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
+    for lateral in (np.inf, LATERAL):
+        analytic = energy_hessian(phi, chain, *STIFF, lateral)
+        h = 1e-6
+        numeric = np.column_stack([(energy_terms(phi + h * e, chain, *STIFF, lateral)[1]
+                                    - energy_terms(phi - h * e, chain, *STIFF, lateral)[1]) / (2 * h)
+                                   for e in np.eye(len(phi))])
+        assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+
+
+@pytest.mark.parametrize(("outline", "eps", "width"), [
+    ("circle:60", 0.3, 1.5),
+    ("rectangle:60x60", 0.5, 1.5),
+    ("biconcave:40x48.33:21.04", 1.0, 0.75),  # the paper-like sheet, 7 ribbons taut
+])
+def test_newton_from_nearby_strains_reaches_the_minimum_slsqp_finds(outline, eps, width):
+    # Newton's method from the solutions at nearby strains (a strain path, warm) against
+    # SLSQP from the affine start, an independent minimizer: the same minimum. Newton must
+    # have found it itself (a wrong Lagrangian Hessian does not converge within its
+    # iterations, and SLSQP would take over).
+    pattern = make_pattern(precursor_outline(outline), width, width)
+    ribbons = Ribbons(PET, width, width)
+    reference = solve(pattern.boundary, pattern.stations, eps, ribbons)
+    assert reference.minimizer == "slsqp"
+    for near in (eps - 0.01, eps - 0.05, eps + 0.02):
+        start = solve(pattern.boundary, pattern.stations, near, ribbons).phi
+        found = solve(pattern.boundary, pattern.stations, eps, ribbons, start=start)
+        assert found.minimizer == "newton"
+        assert found.energy == pytest.approx(reference.energy, rel=1e-6)
+        assert np.abs(found.boundary - reference.boundary).max() < 1e-4
+        assert found.predicted.force == pytest.approx(reference.predicted.force, rel=1e-5)
+        assert found.taut == reference.taut
 
 
 def test_boundary_energy_is_the_rods_and_capped_at_the_lateral_torsional_moment():

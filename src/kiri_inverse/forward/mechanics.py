@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from functools import cache
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
@@ -47,18 +47,25 @@ from scipy.optimize import minimize
 
 from ..core.elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
 from ..core.geometry import perimeter_preserving_scale, upper_half, widths
+from ..core import sqp
 from ..core.numeric import bisect, one_blas_thread
 from ..errors import InfeasibleError
 from ..fabrication.material import Material
 from ..fabrication.ribbons import Ribbons
+from ..validate import one_of
 from .affine import Predicted, close_ends, place_ribbons
 
-__all__ = ["ForceCurve", "Mechanics", "critical_strain", "energy_terms", "force_curve", "lateral_stiffness", "solve"]
+__all__ = ["SOLVERS", "ForceCurve", "Mechanics", "critical_strain", "energy_hessian", "energy_terms", "force_curve",
+           "lateral_stiffness", "solve"]
 
 Array = npt.NDArray[np.float64]
 
 #: A ribbon whose k is below this counts as taut (flat): its chord is within 5e-7 of its length.
 TAUT_K = 1e-3
+#: The minimizers :func:`solve` takes (the first is the default).
+SOLVERS = ("newton", "slsqp")
+#: Newton's iterations from a given start before SLSQP takes over.
+NEWTON_ITERATIONS = 30
 
 
 def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
@@ -76,6 +83,24 @@ def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array
     energy = np.where(taut, -euler * (chord - length), energy)
     force = np.where(taut, euler, force)
     return energy, -force
+
+
+def _ribbon_stiffness(chord: Array, length: Array, stiffness: float) -> Array:
+    """``d^2 U / dc^2`` of each ribbon (:func:`_ribbon_energy`): ``-dF/dc`` with
+    ``F = 4 EI K^2 / L^2`` and ``c = L (2 E / K - 1)``, so ``dF/dk / (L dr/dk)``; it tends to
+    ``pi^2 EI / (2 L^3)`` at the taut limit (``k -> 0``, here held at k = 1e-3) and is 0 past
+    it, where the energy is continued by its tangent."""
+    from scipy.special import ellipe, ellipk
+
+    ratio = chord / length
+    k = np.clip(moduli_from_chord_ratios(ratio), 1e-3, None)
+    m = k * k
+    big_k, big_e = ellipk(m), ellipe(m)
+    dk_big = (big_e - (1.0 - m) * big_k) / (k * (1.0 - m))
+    de_big = (big_e - big_k) / k
+    d_ratio = 2.0 * (de_big * big_k - big_e * dk_big) / big_k**2
+    d_force = 8.0 * stiffness * big_k * dk_big / length**2
+    return np.where(ratio >= 1.0, 0.0, -d_force / (length * d_ratio))
 
 
 @dataclass(frozen=True)
@@ -109,12 +134,24 @@ class _Chain:
     def attachment_y(self, phi: Array) -> Array:
         return self.attachments(self.nodes(phi)[:, 1])
 
+    @cached_property
+    def holds(self) -> Array:
+        """How much of each segment's rise each attachment takes, ``(q, N)``: its height is
+        ``holds @ (steps sin phi)``."""
+        segments = np.arange(len(self.steps))
+        below = (segments[None, :] < self.node[:, None]).astype(float)
+        return below + self.weight[:, None] * (segments[None, :] == self.node[:, None])
+
+    @cached_property
+    def above(self) -> Array:
+        """Which segments lie below each inner node, ``(N - 1, N)``: node ``j``'s height is
+        ``above[j - 1] @ (steps sin phi)``."""
+        segments = np.arange(len(self.steps))
+        return (segments[None, :] < segments[1:, None]).astype(float)
+
     def attachment_jacobian(self, phi: Array) -> Array:
         """d y_attachment / d phi, ``(q, N)``."""
-        segments = np.arange(len(phi))
-        below = (segments[None, :] < self.node[:, None]).astype(float)
-        below += self.weight[:, None] * (segments[None, :] == self.node[:, None])
-        return below * (self.steps * np.cos(phi))[None, :]
+        return self.holds * (self.steps * np.cos(phi))[None, :]
 
 
 def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
@@ -172,6 +209,15 @@ def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array
     return energy, moment
 
 
+def _joint_stiffness(turn: Array, stiffness: float, step: Array | float, cap: Array) -> Array:
+    """``d moment / d turn`` of :func:`_joint_energy`'s joints: ``EI / step``, times
+    ``sech^2`` of the moment's argument where the moment is capped."""
+    elastic = np.broadcast_to(stiffness / step, np.shape(turn))
+    finite = np.isfinite(cap)
+    x = np.where(finite, elastic * turn / np.where(finite, cap, 1.0), 0.0)
+    return np.where(finite, elastic / np.cosh(np.clip(x, -300.0, 300.0)) ** 2, elastic)
+
+
 def energy_terms(
     phi: Array, chain: _Chain, boundary_stiffness: float, ribbon_stiffness: float, lateral: float = np.inf
 ) -> tuple[float, Array]:
@@ -197,6 +243,78 @@ def energy_terms(
     return float(2.0 * inner.sum() + ends.sum() + energy.sum()), grad
 
 
+def energy_hessian(
+    phi: Array, chain: _Chain, boundary_stiffness: float, ribbon_stiffness: float, lateral: float = np.inf
+) -> Array:
+    """The Hessian of :func:`energy_terms`' energy (analytic, ``(N, N)``): the joints'
+    (tridiagonal) and the ribbons' through their chords."""
+    cap = lateral / chain.unbraced
+    joints = chain.joints
+    inner = 2.0 * _joint_stiffness(np.diff(phi) - np.diff(chain.phi0), boundary_stiffness, joints[1:-1], cap[1:-1])
+    end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
+    ends = 4.0 * _joint_stiffness(end, boundary_stiffness, joints[[0, -1]], cap[[0, -1]])
+    chord = 2.0 * chain.attachment_y(phi)
+    _, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness)
+    jacobian = chain.attachment_jacobian(phi)
+    hessian = 4.0 * (jacobian.T * _ribbon_stiffness(chord, chain.lengths, ribbon_stiffness)) @ jacobian
+    diagonal = -2.0 * (d_chord @ chain.holds) * chain.steps * np.sin(phi)
+    diagonal[1:] += inner
+    diagonal[:-1] += inner
+    diagonal[[0, -1]] += ends
+    hessian[np.diag_indices_from(hessian)] += diagonal
+    off = np.arange(len(phi) - 1)
+    hessian[off, off + 1] -= inner
+    hessian[off + 1, off] -= inner
+    return hessian
+
+
+@dataclass(frozen=True)
+class _Energy:
+    """The chain's minimization with its ends ``target`` apart: the energy
+    (:func:`energy_terms`), the ends on the axis at that separation (the stretch), each
+    ribbon no longer than its chord allows and the upper half above the axis (it cannot
+    pass through its mirror image, the lower half). Both minimizers take it: SLSQP through
+    its functions, :func:`kiri_inverse.core.sqp.minimize` as a problem."""
+
+    chain: _Chain
+    boundary_stiffness: float
+    ribbon_stiffness: float
+    lateral: float
+    target: float
+
+    @property
+    def stiffness(self) -> tuple[float, float, float]:
+        return self.boundary_stiffness, self.ribbon_stiffness, self.lateral
+
+    def stretch(self, phi: Array) -> Array:
+        end = self.chain.nodes(phi)[-1]
+        return np.array([end[0] - self.target, end[1]])
+
+    def stretch_jacobian(self, phi: Array) -> Array:
+        return self.chain.steps * np.vstack([-np.sin(phi), np.cos(phi)])
+
+    def slack(self, phi: Array) -> Array:
+        return np.concatenate([self.chain.lengths - 2.0 * self.chain.attachment_y(phi), self.chain.nodes(phi)[1:-1, 1]])
+
+    def slack_jacobian(self, phi: Array) -> Array:
+        rises = self.chain.steps * np.cos(phi)
+        return np.vstack([-2.0 * self.chain.holds * rises[None, :], self.chain.above * rises[None, :]])
+
+    def at(self, phi: Array) -> sqp.Point:
+        energy, gradient = energy_terms(phi, self.chain, *self.stiffness)
+        return sqp.Point(energy, gradient, self.stretch(phi), self.stretch_jacobian(phi), self.slack(phi),
+                         self.slack_jacobian(phi))
+
+    def hessian(self, phi: Array, point: sqp.Point, y: Array, z: Array) -> Array:
+        # The constraints are sums of the segments' steps cos phi or steps sin phi: their
+        # second derivatives are diagonal.
+        ribbons = len(self.chain.lengths)
+        sine = y[1] - 2.0 * (z[:ribbons] @ self.chain.holds) + z[ribbons:] @ self.chain.above
+        hessian = energy_hessian(phi, self.chain, *self.stiffness)
+        hessian[np.diag_indices_from(hessian)] += self.chain.steps * (y[0] * np.cos(phi) + sine * np.sin(phi))
+        return hessian
+
+
 @dataclass(frozen=True)
 class Mechanics:
     """The mechanics model's solution at one strain.
@@ -219,6 +337,8 @@ class Mechanics:
         How far the upper boundary's middle (x = 0) lies off the straight line through the
         outer ribbons' attachments (mm): negative where the edge between them is concave
         (bows towards the axis), 0 where it is straight.
+    minimizer : str
+        Which minimizer found it: ``"newton"`` or ``"slsqp"`` (see :func:`solve`).
     """
 
     predicted: Predicted
@@ -227,6 +347,7 @@ class Mechanics:
     constraint_error: float
     phi: Array
     sag: float
+    minimizer: str = "slsqp"
 
     @property
     def taut(self) -> int:
@@ -243,14 +364,20 @@ def solve(
     start: Array | None = None,
     samples: int = 33,
     iterations: int = 1000,
+    solver: str = SOLVERS[0],
 ) -> Mechanics:
     """Solve the mechanics model of a precursor ``boundary`` with ribbons at ``stations``.
 
-    ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start``, the
-    chain's directions to start from, defaults to the affine model's boundary.
-    ``iterations`` bounds SLSQP's; a solution that meets the constraints (to 1e-6 mm) when
-    they run out is kept. A given start whose solution does not converge, turns a joint by
-    more than pi or crosses itself is solved again from the affine start.
+    ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start`` is the
+    chain's directions to start from (a solution at a nearby strain or of a nearby sheet:
+    :attr:`Mechanics.phi`), by default the affine model's boundary.
+
+    The minimizer: from the affine start, SLSQP. From a given start, with ``solver``
+    ``"newton"`` (the default), Newton's method (:func:`_newton`: a few iterations from a
+    start near the solution); where it does not converge, SLSQP takes over as with
+    ``"slsqp"``: from the start, and where that does not converge, turns a joint by more
+    than pi or crosses itself, again from the affine start. ``iterations`` bounds SLSQP's;
+    a solution that meets the constraints (to 1e-6 mm) when they run out is kept.
 
     Raises
     ------
@@ -259,6 +386,7 @@ def solve(
         minimization fails or ends with the boundary turned past pi at a joint or crossing
         itself.
     """
+    one_of(solver, SOLVERS, "solver")
     boundary = np.asarray(boundary, dtype=float)
     centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
     loop = boundary - centre
@@ -287,23 +415,7 @@ def solve(
     resampled = np.column_stack([np.interp(even, arc, affine[:, 0]), np.interp(even, arc, affine[:, 1])])
     affine_start = np.arctan2(*np.diff(resampled, axis=0)[:, ::-1].T)
 
-    def stretch(phi: Array) -> Array:
-        end = chain.nodes(phi)[-1]
-        return np.array([end[0] - target, end[1]])
-
-    def stretch_jacobian(phi: Array) -> Array:
-        return chain.steps * np.vstack([-np.sin(phi), np.cos(phi)])
-
-    watched = np.arange(1, segments)  # the nodes kept above the axis (all but the ends)
-
-    def slack(phi: Array) -> Array:
-        # Each ribbon no longer than its chord allows; the upper half above the axis (it
-        # cannot pass through its mirror image, the lower half).
-        return np.concatenate([chain.lengths - 2.0 * chain.attachment_y(phi), chain.nodes(phi)[watched, 1]])
-
-    def slack_jacobian(phi: Array) -> Array:
-        above = (np.arange(len(phi))[None, :] < watched[:, None]) * (chain.steps * np.cos(phi))[None, :]
-        return np.vstack([-2.0 * chain.attachment_jacobian(phi), above])
+    problem = _Energy(chain, *stiffness, target)
 
     def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
         scale = max(abs(energy_terms(guess, chain, *stiffness)[0]), 1e-9)
@@ -314,46 +426,60 @@ def solve(
                 jac=True,
                 method="SLSQP",
                 constraints=[
-                    {"type": "eq", "fun": stretch, "jac": stretch_jacobian},
-                    {"type": "ineq", "fun": slack, "jac": slack_jacobian},
+                    {"type": "eq", "fun": problem.stretch, "jac": problem.stretch_jacobian},
+                    {"type": "ineq", "fun": problem.slack, "jac": problem.slack_jacobian},
                 ],
                 options={"maxiter": iterations, "ftol": 1e-12},
             )
 
     def violation(phi: Array) -> float:
-        return float(max(np.abs(stretch(phi)).max(), max(0.0, -slack(phi).min())))
+        return float(max(np.abs(problem.stretch(phi)).max(), max(0.0, -problem.slack(phi).min())))
 
-    def crossed(phi: Array) -> bool:
-        # A capped joint costs only M_cr per radian, so a start far from the solution can
-        # settle with a joint turned by more than pi (a circle at 0.05 did, by 4.76 rad at
-        # 18 times the energy: its segments would have passed through each other), or with
-        # the chain crossing itself. No sheet takes either.
-        from shapely.geometry import LineString
-
-        turn = np.concatenate([np.diff(phi) - np.diff(chain.phi0), 2.0 * (phi - chain.phi0)[[0, -1]]])
-        return bool(np.abs(turn).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
-
-    result = run(affine_start if start is None else start)
-    if start is not None and (not result.success or crossed(result.x)):
-        # Not converged from the given start, or looped: try the affine one, keep the better
-        # outcome (one that meets the constraints and does not cross itself first, then a
-        # converged one, then the lower energy).
-        other = run(affine_start)
-        result = min((result, other), key=lambda r: (violation(r.x) > 1e-6 or crossed(r.x), not r.success,
-                                                     energy_terms(r.x, chain, *stiffness)[0]))
-    phi = result.x
+    phi = _newton(chain, stiffness, target, start) if solver == "newton" and start is not None else None
+    minimizer = "slsqp" if phi is None else "newton"
+    if phi is None:
+        result = run(affine_start if start is None else start)
+        if start is not None and (not result.success or _crossed(chain, result.x)):
+            # Not converged from the given start, or looped: try the affine one, keep the better
+            # outcome (one that meets the constraints and does not cross itself first, then a
+            # converged one, then the lower energy).
+            other = run(affine_start)
+            result = min((result, other), key=lambda r: (violation(r.x) > 1e-6 or _crossed(chain, r.x),
+                                                         not r.success, energy_terms(r.x, chain, *stiffness)[0]))
+        phi = result.x
+        if not result.success and violation(phi) > 1e-6:
+            raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
+        if _crossed(chain, phi):
+            raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
     error = violation(phi)
-    if not result.success and error > 1e-6:
-        raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
-    if crossed(phi):
-        raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
     energy, gradient = energy_terms(phi, chain, *stiffness)
     # The reaction between the clamps, dU/d(separation), is the stretch constraint's
     # multiplier: at the minimum the energy's gradient is a combination of the gradients of
     # the constraints that hold (the stretch, the taut ribbons, nodes on the axis).
-    holding = np.vstack([stretch_jacobian(phi), slack_jacobian(phi)[slack(phi) < 1e-7]])
+    holding = np.vstack([problem.stretch_jacobian(phi), problem.slack_jacobian(phi)[problem.slack(phi) < 1e-7]])
     multipliers = np.linalg.lstsq(holding.T, gradient, rcond=None)[0]
-    return _surface(chain, phi, eps, energy, error, loop, samples, force=float(multipliers[0]))
+    return dataclasses.replace(_surface(chain, phi, eps, energy, error, loop, samples, force=float(multipliers[0])),
+                               minimizer=minimizer)
+
+
+def _crossed(chain: _Chain, phi: Array) -> bool:
+    """Whether the chain turns a joint by more than pi or crosses itself. A capped joint
+    costs only M_cr per radian, so a start far from the solution can settle so (a circle at
+    0.05 did, by 4.76 rad at 18 times the energy: its segments would have passed through
+    each other); no sheet takes either."""
+    from shapely.geometry import LineString
+
+    turn = np.concatenate([np.diff(phi) - np.diff(chain.phi0), 2.0 * (phi - chain.phi0)[[0, -1]]])
+    return bool(np.abs(turn).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
+
+
+def _newton(chain: _Chain, stiffness: tuple[float, float, float], target: float, start: Array) -> Array | None:
+    """The chain's directions with its ends ``target`` apart by Newton's method from
+    ``start`` (:func:`kiri_inverse.core.sqp.minimize`), or None where it does not converge
+    within :data:`NEWTON_ITERATIONS` or ends turned past pi at a joint or crossing itself."""
+    with one_blas_thread():  # small dense factorizations
+        found = sqp.minimize(_Energy(chain, *stiffness, target), np.asarray(start, dtype=float), NEWTON_ITERATIONS)
+    return found.x if found.success and not _crossed(chain, found.x) else None
 
 
 def lateral_stiffness(stock: Material, width: float) -> float:
@@ -425,13 +551,18 @@ def force_curve(
     strains: npt.ArrayLike,
     ribbons: Ribbons,
     segments: int = 120,
+    solver: str = SOLVERS[0],
 ) -> ForceCurve:
-    """Solve the mechanics model along ``strains`` (ascending), each from the last solution."""
+    """Solve the mechanics model along ``strains`` (ascending), each (with ``solver``, see
+    :func:`solve`) from the line through the last two solutions (from the last one at the
+    second strain, from the affine start at the first)."""
     strains = np.asarray(strains, dtype=float)
-    solutions, start = [], None
-    for eps in strains:
-        solutions.append(solve(boundary, stations, eps, ribbons, segments, start=start))
-        start = solutions[-1].phi
+    solutions: list[Mechanics] = []
+    for i, eps in enumerate(strains):
+        start = None if i == 0 else solutions[-1].phi
+        if i > 1:  # the solution's trend with strain, carried on
+            start = start + (solutions[-1].phi - solutions[-2].phi) * (eps - strains[i - 1]) / (strains[i - 1] - strains[i - 2])
+        solutions.append(solve(boundary, stations, eps, ribbons, segments, start=start, solver=solver))
     return ForceCurve(strain=strains, energy=np.array([m.energy for m in solutions]),
                       force=np.array([m.predicted.force for m in solutions]),
                       taut=np.array([m.taut for m in solutions]), sag=np.array([m.sag for m in solutions]))
@@ -448,17 +579,23 @@ def critical_strain(
     """The strain past which a concave upper edge is straight: where its sag reaches 0.
 
     Bisects ``bracket`` (strains at which the edge is still concave and no longer is) to
-    ``tolerance`` (:func:`kiri_inverse.core.numeric.bisect`), each strain solved once, from the
-    affine start.
+    ``tolerance`` (:func:`kiri_inverse.core.numeric.bisect`), each strain solved once: the
+    bracket's ends from the affine start, every other from the solution at the nearest
+    strain solved before it.
 
     Raises
     ------
     InfeasibleError
         When ``bracket`` does not bracket the sag's change of sign.
     """
-    @cache
+    solved: dict[float, Mechanics] = {}
+
     def sag(eps: float) -> float:
-        return solve(boundary, stations, eps, ribbons, segments).sag
+        if eps not in solved:
+            near = min(solved, key=lambda done: abs(done - eps), default=None)
+            solved[eps] = solve(boundary, stations, eps, ribbons, segments,
+                                start=None if len(solved) < 2 else solved[near].phi)
+        return solved[eps].sag
 
     low, high = bracket
     if not (sag(low) < 0.0 <= sag(high)):

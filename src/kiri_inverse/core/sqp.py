@@ -1,0 +1,171 @@
+"""Newton's method on the KKT conditions of a small, smooth, constrained minimization.
+
+    minimize f(x)  subject to  c(x) = 0  and  g(x) >= 0
+
+Each step solves the equality-constrained quadratic model of the problem on a working
+set of the inequalities (those taken as equalities), with the exact Hessian of the
+Lagrangian ``W = f'' - sum y_i c_i'' - sum z_j g_j''``: an SQP method with an active set,
+for starts near a solution (a warm start), where it converges quadratically. The
+working set starts as the inequalities that hold with equality at the start; a step
+that would break an inequality outside it adds that one, and one whose multiplier
+comes out negative is let go. The model is convexified on the constraints' tangent
+space (``W + rho A'A``, which does not change the step, plus ``delta I`` until its
+Cholesky factorization exists), and a step that does not lower the l1 merit function
+``f + pi (|c|_1 + |min(g, 0)|_1)`` is replaced by a shorter one bent towards steepest
+descent (a Levenberg term ``lambda I``, raised four times a rejection and lowered four
+times an accepted step).
+
+A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+from scipy.linalg import LinAlgError, cho_factor, cho_solve
+
+__all__ = ["Point", "Problem", "Solution", "minimize"]
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Point:
+    """What a problem is at one ``x``: ``f`` and its gradient, the equalities ``c`` and the
+    inequalities ``g`` with their Jacobians (``(m, n)``)."""
+
+    value: float
+    gradient: Array
+    equalities: Array
+    equality_jacobian: Array
+    inequalities: Array
+    inequality_jacobian: Array
+
+
+class Problem(Protocol):
+    """A minimization :func:`minimize` can solve."""
+
+    def at(self, x: Array) -> Point: ...
+
+    def hessian(self, x: Array, point: Point, y: Array, z: Array) -> Array:
+        """The Lagrangian's Hessian at ``x`` for the multipliers ``y`` (equalities) and
+        ``z`` (every inequality; 0 off the working set)."""
+        ...
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Where :func:`minimize` ended: ``x``; the multipliers ``y`` (equalities) and ``z``
+    (inequalities, ``>= 0``, 0 off the working set); whether the KKT conditions hold to the
+    tolerances; the iterations taken (each a factorization); the KKT error reached."""
+
+    x: Array
+    y: Array
+    z: Array
+    success: bool
+    iterations: int
+    error: float
+
+
+def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: float = 1e-9,
+             feasibility: float = 1e-10) -> Solution:
+    """Minimize ``problem`` from ``start`` (see the module's text).
+
+    Converged when, with the multipliers of the step's model at the current point, the
+    Lagrangian's gradient is within ``tolerance`` of the start's gradient's largest
+    component, every constraint within ``feasibility`` of holding, and the working set's
+    multipliers not negative. ``iterations`` bounds the factorizations (a rejected step
+    counts).
+    """
+    x = np.array(start, dtype=float)
+    point = problem.at(x)
+    working = np.flatnonzero(point.inequalities <= feasibility)
+    y, z = _multipliers(point, working)
+    scale = max(float(np.abs(point.gradient).max(initial=0.0)), 1e-300)
+    penalty, levenberg, error = 0.0, 0.0, np.inf
+    for iteration in range(iterations):
+        dx, y_new, z_new, working = _step(problem, x, point, y, z, working, levenberg, feasibility, scale)
+        error = _error(point, y_new, z_new, scale)
+        if error <= tolerance and _infeasibility(point) <= feasibility:
+            return Solution(x, y_new, z_new, True, iteration, error)
+        penalty = max(penalty, 1.1 * float(np.abs(np.concatenate([y_new, z_new])).max(initial=0.0)))
+        here = point.value + penalty * _infeasibility(point, total=True)
+        # The merit's fall the model predicts: the l1 merit's slope along the step, which the
+        # step's model halves for the energy's part (a Newton step on a quadratic).
+        predicted = penalty * _infeasibility(point, total=True) - 0.5 * float(point.gradient @ dx)
+        trial = problem.at(x + dx)
+        fall = here - (trial.value + penalty * _infeasibility(trial, total=True))
+        if not (np.isfinite(fall) and fall >= 1e-4 * max(predicted, 0.0) - 1e-13 * abs(here)):
+            levenberg = max(4.0 * levenberg, 1e-8)
+            continue
+        ratio = fall / predicted if predicted > 0.0 else 1.0
+        if ratio > 0.5:
+            levenberg = 0.25 * levenberg if levenberg > 1e-10 else 0.0
+        elif ratio < 0.1:
+            levenberg = 2.0 * levenberg
+        x, point, y, z = x + dx, trial, y_new, z_new
+        working = np.union1d(working, np.flatnonzero(point.inequalities <= feasibility))
+    return Solution(x, y, z, False, iterations, error)
+
+
+def _multipliers(point: Point, working: npt.NDArray[np.intp]) -> tuple[Array, Array]:
+    """Least-squares multipliers of the equalities and the working set at ``point``."""
+    a = np.vstack([point.equality_jacobian, point.inequality_jacobian[working]])
+    nu = np.linalg.lstsq(a.T, point.gradient, rcond=None)[0]
+    z = np.zeros(len(point.inequalities))
+    z[working] = nu[len(point.equalities):]
+    return nu[: len(point.equalities)], z
+
+
+def _step(problem: Problem, x: Array, point: Point, y: Array, z: Array, working: npt.NDArray[np.intp],
+          levenberg: float, feasibility: float, scale: float):  # noqa: ANN202 - (dx, y, z, working)
+    """The step of the quadratic model on the working set, and the model's multipliers;
+    the working set as the step left it."""
+    hessian = problem.hessian(x, point, y, z)
+    size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
+    m_eq = len(point.equalities)
+    delta = 0.0
+    for _ in range(2 * len(point.inequalities) + 2):
+        a = np.vstack([point.equality_jacobian, point.inequality_jacobian[working]])
+        c = np.concatenate([point.equalities, point.inequalities[working]])
+        rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
+        matrix = hessian + rho * a.T @ a
+        gradient = point.gradient + rho * a.T @ c
+        while True:
+            try:
+                factor = cho_factor(matrix + (delta + levenberg * size) * np.eye(len(x)), check_finite=False)
+                break
+            except LinAlgError:
+                delta = max(1e-10 * size, 10.0 * delta)
+        inverse_g = cho_solve(factor, gradient, check_finite=False)
+        inverse_a = cho_solve(factor, a.T, check_finite=False)
+        nu = np.linalg.lstsq(a @ inverse_a, a @ inverse_g - c, rcond=1e-12)[0]
+        dx = inverse_a @ nu - inverse_g
+        held = nu[m_eq:]
+        if len(held) and held.min() < -1e-12 * scale:  # let go of the inequality pulling the wrong way
+            working = np.delete(working, np.argmin(held))
+            continue
+        outside = np.setdiff1d(np.arange(len(point.inequalities)), working)
+        broken = outside[point.inequalities[outside] + point.inequality_jacobian[outside] @ dx < -feasibility]
+        if len(broken):
+            working = np.union1d(working, broken)
+            continue
+        break
+    z_new = np.zeros(len(point.inequalities))
+    z_new[working] = nu[m_eq:]
+    return dx, nu[:m_eq], z_new, working
+
+
+def _error(point: Point, y: Array, z: Array, scale: float) -> float:
+    """The Lagrangian's gradient's largest component over ``scale``."""
+    residual = point.gradient - point.equality_jacobian.T @ y - point.inequality_jacobian.T @ z
+    return float(np.abs(residual).max(initial=0.0)) / scale
+
+
+def _infeasibility(point: Point, total: bool = False) -> float:
+    """How far the constraints are from holding: the largest violation, or their sum."""
+    violations = np.concatenate([np.abs(point.equalities), np.maximum(-point.inequalities, 0.0)])
+    return float(violations.sum() if total else violations.max(initial=0.0))
