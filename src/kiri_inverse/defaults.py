@@ -14,6 +14,7 @@ __all__ = [
     "FE_IMPERFECTION",
     "FE_RIBBON_SEGMENTS",
     "FIT_SAMPLES",
+    "FLAT_RISE",
     "FLAT_TOLERANCE",
     "GEODESIC_BAND",
     "KERF",
@@ -144,3 +145,6 @@ UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 # (outputs/fe-ribbon.md); the force falls short by about the imperfection over the rise.
 FE_RIBBON_SEGMENTS = 80
 FE_IMPERFECTION = 1e-4
+# A ribbon whose rise is below this share of its length counts as still flat (the fe
+# model's path of which ribbons have buckled; the side and the mode of the others).
+FLAT_RISE = 0.02

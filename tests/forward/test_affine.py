@@ -101,3 +101,23 @@ def test_strain_past_the_limit_is_refused():
         forward(shapes.ellipse(30.0, 30.0, count=4000), np.linspace(-20, 20, 5), 0.6)
     with pytest.raises(InfeasibleError):
         forward(shapes.ellipse(30.0, 30.0), np.linspace(-20, 20, 5), -0.1)
+
+
+def test_off_branch_finds_a_ribbon_against_its_seed_and_one_in_its_second_mode():
+    # The affine model lays every ribbon on its branch (tilted, popped as asked): none is
+    # off. Made off by hand: a ribbon seeded down that rose, and one bent into an S (its
+    # middle on its chord, its largest bow a quarter along).
+    import dataclasses
+
+    shape = kiri_inverse.forward_design("circle:60", 0.3).predicted
+    against, higher = shape.off_branch()
+    assert not len(against) and not len(higher)
+    pops = np.ones(len(shape.rises))
+    pops[4] = -1.0
+    rows = shape.ribbons.copy()
+    s = np.linspace(0.0, 1.0, rows.shape[1])
+    rows[9, :, 2] = 0.3 * shape.lengths[9] * np.sin(2 * np.pi * s)  # the second mode's S
+    rows[9, :, 0] = rows[9, 0, 0]
+    off = dataclasses.replace(shape, pops=pops, ribbons=rows)
+    against, higher = off.off_branch()
+    assert against.tolist() == [4] and higher.tolist() == [9]

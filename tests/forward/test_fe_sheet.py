@@ -56,6 +56,7 @@ def test_a_design_with_round_ends_is_held_and_pops_up() -> None:
     buckled = np.abs(shape.rises) >= fe_sheet.FLAT_RISE * shape.lengths
     assert shape.force > 0.0 and buckled.sum() > 0.8 * len(buckled)
     assert np.all(shape.rises[buckled] > 0.0)
+    assert [len(off) for off in shape.off_branch()] == [0, 0]
 
 
 def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypatch) -> None:

@@ -11,9 +11,10 @@ that would break an inequality outside it adds that one, and one whose multiplie
 comes out negative is let go. The model is convexified on the constraints' tangent
 space (``W + rho A'A``, which does not change the step, plus ``delta I`` until its
 Cholesky factorization exists), and a step that does not lower the l1 merit function
-``f + pi (|c|_1 + |min(g, 0)|_1)`` is replaced by a shorter one bent towards steepest
-descent (a Levenberg term ``lambda I``, raised four times a rejection and lowered four
-times an accepted step).
+``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of what the model predicts is replaced by a
+shorter one bent towards steepest descent (a Levenberg term ``lambda I``: four times
+larger after a rejected step, four times smaller after a step that did more than half of
+what the model predicted, twice larger after one that did less than a tenth).
 
 A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``.
 """

@@ -91,6 +91,26 @@ class Predicted:
     force: float | None = None
     pops: Array | None = None
 
+    def off_branch(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+        """The ribbons not on the branch they were meant for: those buckled (rise at least
+        ``FLAT_RISE`` of their length) to the other side than ``pops`` says, and those not
+        in their first mode (their largest distance from the line between their ends lies
+        away from their middle: an S, a double bow). Indices into ``stations``; the affine
+        and the mechanics models put every ribbon on its branch by construction, a
+        simulation need not."""
+        from ..defaults import FLAT_RISE
+
+        buckled = np.abs(self.rises) >= FLAT_RISE * self.lengths
+        seeds = np.ones(len(self.rises)) if self.pops is None else np.asarray(self.pops)
+        against = np.flatnonzero(buckled & (np.sign(self.rises) != np.sign(seeds)))
+        ends = self.ribbons[:, [0], :], self.ribbons[:, [-1], :]
+        chord = ends[1] - ends[0]
+        along = np.sum((self.ribbons - ends[0]) * chord, axis=2, keepdims=True) / np.sum(chord**2, axis=2, keepdims=True)
+        away = np.linalg.norm(self.ribbons - ends[0] - along * chord, axis=2)
+        middle = away[:, away.shape[1] // 2]
+        higher = np.flatnonzero(buckled & (middle < 0.9 * away.max(axis=1)))
+        return against, higher
+
 
 def pop_signs(pop: str, count: int) -> Array:
     """One sign per ribbon from a pop pattern of ``+`` and ``-``, repeated along the ribbons."""

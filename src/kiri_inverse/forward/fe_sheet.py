@@ -28,7 +28,7 @@ import numpy.typing as npt
 
 from ..core.elastica import moduli_from_chord_ratios
 from ..core.geometry import chords
-from ..defaults import FE_IMPERFECTION, RIBBON_SAMPLES
+from ..defaults import FE_IMPERFECTION, FLAT_RISE, RIBBON_SAMPLES
 from ..errors import InfeasibleError
 from ..fabrication.ribbons import Ribbons
 from .affine import Predicted, close_ends
@@ -38,8 +38,6 @@ Array = npt.NDArray[np.float64]
 
 #: How many times stiffer than the ribbon the element joining it to the boundary ribbon is.
 RIGID = 100.0
-#: A ribbon whose rise is below this share of its length counts as still flat.
-FLAT_RISE = 0.02
 #: Load steps to the strain, largest element along the boundary ribbon (mm), elements per ribbon.
 STEPS, ELEMENT, SEGMENTS = 40, 2.0, 8
 #: Newton's iterations at a step: more let it wander to another branch of the path (at 40

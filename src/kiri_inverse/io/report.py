@@ -9,15 +9,16 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import __version__
-from ..defaults import UNITS
+from ..defaults import FLAT_RISE, UNITS
 from ..inverse.tuned import Tuned
 
 if TYPE_CHECKING:
+    from ..forward.affine import Predicted
     from ..forward.design import ForwardDesign
     from ..inverse.design import Design
     from ..inverse.eq4 import Precursor
 
-__all__ = ["design_report", "design_summary", "forward_report", "forward_summary"]
+__all__ = ["branch_line", "design_report", "design_summary", "forward_report", "forward_summary"]
 
 
 def design_report(design: Design) -> dict[str, Any]:
@@ -136,7 +137,23 @@ def design_summary(design: Design) -> str:
             f"({100 * c.to_predicted_max / length:.2f} %); backbone max "
             f"{c.backbone_max:.3f} mm"
         )
+    if design.model == "fe" and design.predicted is not None:
+        lines.append(branch_line(design.predicted))
     return "\n".join(lines)
+
+
+def branch_line(predicted: Predicted) -> str:
+    """The summary's line on the ribbons of a simulated shape that left their seeded
+    branch (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`), by their stations."""
+    against, higher = predicted.off_branch()
+    buckled = int(np.count_nonzero(np.abs(predicted.rises) >= FLAT_RISE * predicted.lengths))
+    if not len(against) and not len(higher):
+        return (f"branch      every buckled ribbon ({buckled} of {len(predicted.stations)}) to the side it was "
+                "seeded on, in its first mode")
+    parts = [f"{len(picked)} {what} (at {', '.join(f'{x:+.1f}' for x in predicted.stations[picked])} mm from the middle)"
+             for picked, what in ((against, "to the other side than seeded"), (higher, "not in their first mode"))
+             if len(picked)]
+    return f"branch      of {buckled} buckled ribbons, " + "; ".join(parts) + " ** OFF ITS BRANCH **"
 
 
 def forward_report(result: ForwardDesign) -> dict[str, Any]:
@@ -151,6 +168,8 @@ def forward_report(result: ForwardDesign) -> dict[str, Any]:
         "ribbon_k": result.predicted.moduli.tolist(),
         "force_n": result.predicted.force,
         "n_ribbons": len(result.predicted.stations),
+        "off_branch": dict(zip(("against_seed", "higher_mode"),
+                               (result.predicted.stations[picked].tolist() for picked in result.predicted.off_branch()))),
         "precursor_size_mm": np.ptp(result.boundary, axis=0).tolist(),
         "curvature": result.curvature.as_dict(),
         "ribbon_strain": None if result.ribbon_strain is None else dataclasses.asdict(result.ribbon_strain),
@@ -179,6 +198,7 @@ def forward_summary(result: ForwardDesign) -> str:
         *([f"bending     peak strain {100 * b.worst:.2f} % (a {b.worst_length:.1f} mm ribbon), {100 * b.widest:.2f} % "
            f"in the longest; allowable {100 * b.allowable:.2f} %" + ("  ** EXCEEDED **" if b.exceeded else "")]
           if (b := result.ribbon_strain) is not None else []),
+        *([branch_line(result.predicted)] if result.model == "fe" else []),
     ])
 
 
