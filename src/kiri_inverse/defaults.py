@@ -13,6 +13,7 @@ __all__ = [
     "DXF_VERSION",
     "FE_IMPERFECTION",
     "FE_RIBBON_SEGMENTS",
+    "FE_SHEET_IMPERFECTION",
     "FIT_SAMPLES",
     "FLAT_RISE",
     "FLAT_TOLERANCE",
@@ -145,6 +146,11 @@ UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 # (outputs/fe-ribbon.md); the force falls short by about the imperfection over the rise.
 FE_RIBBON_SEGMENTS = 80
 FE_IMPERFECTION = 1e-4
+# The fe model's (kiri_inverse.forward.fe_sheet) seed of each ribbon of the sheet: there the
+# boundary ribbon's twist turns the ribbons' roots, and 1e-4 did not hold them to their
+# side (the shipped vase at 16 elements a ribbon: 41 of 59 went down); with 1e-3 every one
+# went up at 8 and at 16 elements a ribbon, the grip's force 0.1 % below 1e-4's.
+FE_SHEET_IMPERFECTION = 1e-3
 # A ribbon whose rise is below this share of its length counts as still flat (the fe
 # model's path of which ribbons have buckled; the side and the mode of the others).
 FLAT_RISE = 0.02

@@ -28,7 +28,7 @@ import numpy.typing as npt
 
 from ..core.elastica import moduli_from_chord_ratios
 from ..core.geometry import chords
-from ..defaults import FE_IMPERFECTION, FLAT_RISE, RIBBON_SAMPLES
+from ..defaults import FE_SHEET_IMPERFECTION, FLAT_RISE, RIBBON_SAMPLES
 from ..errors import InfeasibleError
 from ..fabrication.ribbons import Ribbons
 from .affine import Predicted, close_ends
@@ -206,7 +206,7 @@ def simulate(
     steps: int = STEPS,
     element: float = ELEMENT,
     segments: int = SEGMENTS,
-    imperfection: float = FE_IMPERFECTION,
+    imperfection: float = FE_SHEET_IMPERFECTION,
     samples: int = RIBBON_SAMPLES,
 ) -> Simulation:
     """Pull the sheet as cut to strain ``eps`` and return its shape and path.

@@ -369,8 +369,8 @@ def solve(
     """Solve the mechanics model of a precursor ``boundary`` with ribbons at ``stations``.
 
     ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start`` is the
-    chain's directions to start from (a solution at a nearby strain or of a nearby sheet:
-    :attr:`Mechanics.phi`), by default the affine model's boundary.
+    chain's directions to start from (a solution at a nearby strain, :attr:`Mechanics.phi`),
+    by default the affine model's boundary.
 
     The minimizer: from the affine start, SLSQP. From a given start, with ``solver``
     ``"newton"`` (the default), Newton's method (:func:`_newton`: a few iterations from a
