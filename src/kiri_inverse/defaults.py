@@ -48,6 +48,7 @@ __all__ = [
     "TUNE_BUMPS",
     "TUNE_EVALUATIONS",
     "TUNE_ITERATIONS",
+    "TUNE_MODELS",
     "TUNE_SAMPLES",
     "TUNE_SEED",
     "TUNE_SEGMENTS",
@@ -123,6 +124,8 @@ TUNE_BUMPS = 5
 TUNE_EVALUATIONS = 120
 TUNE_SEGMENTS = 80
 TUNE_ITERATIONS = 200
+#: The forward models a tuned design can be tuned under (the first is the default).
+TUNE_MODELS = ("mechanics", "fe")
 TUNE_STEP = 0.15
 TUNE_SAMPLES = 3000
 TUNE_SEED = 7

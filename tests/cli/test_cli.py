@@ -187,6 +187,15 @@ def test_a_time_limit_is_only_for_the_tuned_method(capsys):
     assert "--time-limit" in capsys.readouterr().err
 
 
+def test_a_tune_model_is_only_for_the_tuned_method(capsys, tmp_path):
+    assert main([str(ROOT / "targets" / "vase.stl"), "--tune-model", "fe", "-o", str(tmp_path / "v.dxf")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--tune-model: only the tuned method searches" in err
+    assert not list(tmp_path.iterdir())
+    assert main([str(ROOT / "targets" / "vase.stl"), "--method", "tuned", "--tune-model", "affine"]) == 2
+    assert "--tune-model" in capsys.readouterr().err
+
+
 def test_progress_tells_the_share_done_and_the_time_left():
     """A counted step: the share done and the time left at the pace so far (30 of 120 in
     10 s: 30 s more); on a terminal a bar, off one a line of its own."""

@@ -88,3 +88,30 @@ def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
     design = ki.design(ROOT / "targets" / "droplet.stl", method="tuned", time_limit=1e-6, check=False)
     assert design.report()["tuning"]["stopped_early"] is True
     assert "(stopped at the time limit)" in design.summary()
+
+
+@pytest.mark.slow
+def test_tuned_under_the_fe_model_measures_the_fe_shape():
+    # Two evaluations under the fe model (the isometric start and one more): the start's
+    # distance is the fe shape's, not the mechanics model's (a model not passed down to the
+    # evaluations would give the latter).
+    pytest.importorskip("openseespy.opensees")
+    import kiri_inverse as ki
+    from kiri_inverse.core.geometry import sample_surface
+    from kiri_inverse.defaults import TUNE_SAMPLES, TUNE_SEED
+    from kiri_inverse.forward.distance import Surface
+    from kiri_inverse.inverse.isometric import map_isometric, measure_stations
+    from kiri_inverse.inverse.tuned import map_tuned, tuned_distance
+
+    from ..conftest import ROOT
+
+    target = ki.design(ROOT / "targets" / "vase.stl", check=False).target
+    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=2, stations=measure_stations(target), model="fe")
+    assert tuned.model == "fe" and tuned.evaluations == 2 and tuned.distance <= tuned.start_distance
+    surface = Surface(target.vertices, target.faces)
+    points = sample_surface(surface.triangles, TUNE_SAMPLES, TUNE_SEED)
+    isometric = map_isometric(target)
+    under = {model: tuned_distance(isometric, surface, points, target.length, Ribbons(PET, 1.5, 1.5), model=model)
+             for model in ("fe", "mechanics")}
+    assert tuned.start_distance == pytest.approx(under["fe"], rel=1e-9)
+    assert abs(under["fe"] - under["mechanics"]) > 1e-3

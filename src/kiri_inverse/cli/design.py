@@ -19,6 +19,7 @@ from ..defaults import (
     MIN_CUT,
     MIN_FEATURE,
     MODELS,
+    TUNE_MODELS,
     RIBBON_WIDTH,
     TAB_LENGTH,
     UNITS,
@@ -142,9 +143,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--time-limit", type=seconds, metavar="SECONDS",
                         help="with --method tuned: stop the search at the first solve past SECONDS and keep "
                         "the best precursor found (the summary and the report say so)")
+    parser.add_argument("--tune-model", choices=TUNE_MODELS, default=TUNE_MODELS[0],
+                        help="with --method tuned: the forward model it is tuned under (default mechanics; fe: "
+                        "a finite-element simulation a solve, 40-100 s each, so hours: give --time-limit)")
     parser.add_argument("--model", choices=MODELS, default=None,
-                        help="forward model of the check (default: mechanics for --method tuned, "
-                        "the model it is tuned under; affine otherwise)")
+                        help="forward model of the check (default: for --method tuned the model it is tuned "
+                        "under; affine otherwise)")
     cut = parser.add_argument_group("the cut file")
     cut.add_argument("--svg", metavar="FILE.svg", help="also write the drawing as SVG (mm)")
     add_print(cut)
@@ -244,6 +248,7 @@ def run(args: argparse.Namespace) -> int:
             method=args.method,
             model=args.model,
             time_limit=args.time_limit,
+            tune_model=args.tune_model,
             progress=progress,
         )
     with output_set(args.no_clobber):  # all of them, or none

@@ -76,6 +76,7 @@ TERMS = {
     "jobs": "--jobs",
     "scheduler": "--scheduler",
     "time_limit": "--time-limit",
+    "tune_model": "--tune-model",
 }
 
 

@@ -45,6 +45,7 @@ from ..defaults import (
     RIBBON_WIDTH,
     SMALL_TARGET,
     TOO_NARROW,
+    TUNE_MODELS,
     UNITS,
     WARM_UP_FACES,
 )
@@ -257,6 +258,7 @@ def design(
     method: str = METHODS[0],
     model: str | None = None,
     time_limit: float | None = None,
+    tune_model: str = TUNE_MODELS[0],
     progress: Callable[..., None] | None = None,
 ) -> Design:
     """Design the kirigami sheet that pops up into ``target``.
@@ -316,6 +318,11 @@ def design(
         The forward model of the check (:mod:`kiri_inverse.forward.models`); default
         ``mechanics`` for the ``tuned`` method (the model it was tuned under), ``affine``
         for the others. Not with ``check=False``.
+    tune_model : {"mechanics", "fe"}
+        For the ``tuned`` method: the forward model it is tuned under (``fe``: a
+        finite-element simulation per evaluation, 40-100 s each on the shipped targets,
+        so hours for the whole search; bound it with ``time_limit``). The check's model
+        defaults to it.
     time_limit : float, optional
         For the ``tuned`` method: seconds after which its search stops at the next solve
         and keeps the best precursor found (the report's ``tuning.stopped_early``).
@@ -333,11 +340,13 @@ def design(
         ``DesignRuleError`` (the sheet breaks a design rule, or with ``strict_quality``
         the quality gate).
     """
-    model = _check_model(method, model, check)
+    one_of(tune_model, TUNE_MODELS, "tune_model")
+    model = _check_model(method, model, check, tune_model)
     if time_limit is not None:
         time_limit = positive(time_limit, "time_limit", unit="s")
-        if method != "tuned":
-            raise OptionError(f"only the tuned method searches; not with method {method!r}", parameter="time_limit")
+    for given, name in ((time_limit is not None, "time_limit"), (tune_model != TUNE_MODELS[0], "tune_model")):
+        if given and method != "tuned":
+            raise OptionError(f"only the tuned method searches; not with method {method!r}", parameter=name)
     if sheet_length is not None:
         sheet_length = positive(sheet_length, "sheet_length")
     rules = rules or Rules()
@@ -363,7 +372,7 @@ def design(
             if sheet_length is not None:
                 with clock("size"):
                     mesh = _scaled_to_length(mesh, sheet_length, method, stretch_axis, force, ribbons, rules.min_cut,
-                                             time_limit)
+                                             time_limit, tune_model)
             with clock("orient"):
                 oriented = orient(mesh, stretch_axis, force=force)
             across = float(np.ptp(oriented.vertices[oriented.loop, 1]))
@@ -382,7 +391,7 @@ def design(
                 surface = on_target.result() if on_target is not None and method == "tuned" else None
                 counted = None if progress is None else functools.partial(progress, "map")
                 precursor = _precursor(method, oriented, curves.boundary, fit, ribbons, rules.min_cut, surface,
-                                       time_limit, counted)
+                                       time_limit, counted, tune_model)
             with clock("pattern"):
                 pattern = _pattern(precursor, ribbons, rules.min_cut, curves, fit)
             with clock("sheet"):
@@ -415,11 +424,12 @@ def design(
                   warnings=tuple(warnings))
 
 
-def _check_model(method: str, model: str | None, check: bool) -> str:
-    """The forward model of the check: the one given, or the method's default."""
+def _check_model(method: str, model: str | None, check: bool, tune_model: str = TUNE_MODELS[0]) -> str:
+    """The forward model of the check: the one given, or the method's default (a tuned
+    design's: the model it is tuned under)."""
     one_of(method, METHODS, "method")
     if model is None:
-        return "mechanics" if method == "tuned" else MODELS[0]
+        return tune_model if method == "tuned" else MODELS[0]
     if not check:
         raise OptionError(f"{term('model')} needs the forward check; drop {term('check=False')}")
     return one_of(model, MODELS, "model")
@@ -438,28 +448,31 @@ def _as_mesh(target: TargetLike, units: str, scale: float, strict: bool) -> Mesh
 
 
 def _scaled_to_length(mesh: Mesh, sheet_length: float, method: str, stretch_axis: npt.ArrayLike | None,
-                      force: bool, ribbons: Ribbons, min_cut: float, time_limit: float | None = None) -> Mesh:
+                      force: bool, ribbons: Ribbons, min_cut: float, time_limit: float | None = None,
+                      tune_model: str = TUNE_MODELS[0]) -> Mesh:
     """``mesh`` scaled so that its flat sheet is ``sheet_length`` long. The designs are
     scale-free (Eq. 4 and the isometric one exactly, the tuned one but for its ribbons'
     fixed pitch): find eta_x at this scale, then design at the scale asked for."""
     first = orient(mesh, stretch_axis, force=force)
     fit = fit_elastica(extract(first, None).geodesic)
-    eta_x = _precursor(method, first, first.boundary, fit, ribbons, min_cut, time_limit=time_limit).eta_x
+    eta_x = _precursor(method, first, first.boundary, fit, ribbons, min_cut, time_limit=time_limit,
+                       tune_model=tune_model).eta_x
     factor = sheet_length / (eta_x * first.length)
     return dataclasses.replace(mesh, vertices=mesh.vertices * factor, scale=mesh.scale * factor)
 
 
 def _precursor(method: str, target: Target, boundary: npt.NDArray[np.float64], fit: ElasticaFit,
                ribbons: Ribbons, min_cut: float, surface: Surface | None = None, time_limit: float | None = None,
-               progress: Callable[[int, int], None] | None = None) -> Precursor:
+               progress: Callable[[int, int], None] | None = None, tune_model: str = TUNE_MODELS[0]) -> Precursor:
     """The precursor by the chosen method: Eq. 4 from G's fit, every station's geodesic, or
-    those tuned under the mechanics model for the sheet's ``ribbons`` and shortest cut
-    against the target's ``surface`` (made if not given), within ``time_limit``, telling
+    those tuned under ``tune_model`` for the sheet's ``ribbons`` and shortest cut against
+    the target's ``surface`` (made if not given), within ``time_limit``, telling
     ``progress`` of each solve."""
     if method == "isometric":
         return map_isometric(target)
     if method == "tuned":
-        return map_tuned(target, ribbons, min_cut, surface=surface, time_limit=time_limit, progress=progress)
+        return map_tuned(target, ribbons, min_cut, surface=surface, time_limit=time_limit, progress=progress,
+                         model=tune_model)
     return map_eq4(boundary, fit.length, fit.chord)
 
 

@@ -1,4 +1,4 @@
-"""The isometric precursor, its ribbons tuned under the mechanics model.
+"""The isometric precursor, its ribbons tuned under the mechanics model (or the fe model).
 
 The isometric precursor (:mod:`kiri_inverse.inverse.isometric`) could be held in the target's
 shape, but the mechanics model (:mod:`kiri_inverse.forward.mechanics`) does not hold it there:
@@ -19,6 +19,12 @@ the shape and back), over ``TUNE_SAMPLES`` points on each, the model solved with
 tuned sheets never meet SLSQP's ``ftol`` yet are converged: their distance is the same
 to 4 digits after 150, 300 and 1000 iterations, measured on the droplet). Each
 evaluation is one solve of the model (0.15-0.6 s on the shipped targets).
+
+Tuned under the fe model instead (``model="fe"``,
+:func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
+simulation of the sheet as cut (40-100 s on the shipped targets); a precursor whose
+simulation does not converge, or puts a ribbon off the branch it was seeded on, counts
+as no sheet.
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ from ..defaults import (
     TUNE_BUMPS,
     TUNE_EVALUATIONS,
     TUNE_ITERATIONS,
+    TUNE_MODELS,
     TUNE_SAMPLES,
     TUNE_SEED,
     TUNE_SEGMENTS,
@@ -70,6 +77,8 @@ class Tuned(Precursor):
         How many precursors the model was solved for.
     stopped_early : bool
         The search reached its time limit: the precursor is the best found by then.
+    model : str
+        The forward model it was tuned under.
     """
 
     stations: Array
@@ -78,6 +87,7 @@ class Tuned(Precursor):
     distance: float
     evaluations: int
     stopped_early: bool = False
+    model: str = TUNE_MODELS[0]
 
 
 class _OutOfTime(Exception):
@@ -100,15 +110,30 @@ def tuned_distance(
     ribbons: Ribbons,
     min_cut: float = 0.0,
     segments: int = TUNE_SEGMENTS,
+    model: str = TUNE_MODELS[0],
 ) -> float:
-    """How far the mechanics model's shape of ``precursor`` (at its own strain) is from the
+    """How far the ``model``'s shape of ``precursor`` (at its own strain) is from the
     target: the RMS of the distances from ``target_points`` (on the target) to the shape
-    and from as many points on the shape to the ``target`` surface, over ``length``."""
-    from ..forward.mechanics import solve  # with scipy.optimize: imported where it is used
+    and from as many points on the shape to the ``target`` surface, over ``length``.
 
+    Raises
+    ------
+    InfeasibleError
+        No shape: the model does not converge, or (the fe model) a ribbon of its shape left
+        the branch it was seeded on (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
+    """
     pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
-    shape = solve(pattern.boundary, pattern.stations, precursor.eps_re, ribbons, segments=segments,
-                  iterations=TUNE_ITERATIONS).predicted
+    if model == "mechanics":
+        from ..forward.mechanics import solve  # with scipy.optimize: imported where it is used
+
+        shape = solve(pattern.boundary, pattern.stations, precursor.eps_re, ribbons, segments=segments,
+                      iterations=TUNE_ITERATIONS).predicted
+    else:
+        from ..forward.models import predict
+
+        shape = predict(pattern, precursor.eps_re, model, ribbons.material)
+        if any(len(off) for off in shape.off_branch()):
+            raise InfeasibleError("a ribbon of the simulated shape left its seeded branch")
     on_shape = Surface(shape.vertices, shape.faces, len(target_points), TUNE_SEED)
     both = np.concatenate([target.distance(on_shape.samples), on_shape.distance(target_points)])
     return float(np.sqrt(np.mean(both**2)) / length)
@@ -125,9 +150,12 @@ def map_tuned(
     stations: Stations | None = None,
     time_limit: float | None = None,
     progress: Callable[[int, int], None] | None = None,
+    model: str = TUNE_MODELS[0],
 ) -> Tuned:
     """The isometric precursor of ``target`` with its ribbons' lengths tuned so that the
-    mechanics model's shape comes nearest the target (see the module's text).
+    ``model``'s shape comes nearest the target (see the module's text): ``mechanics``, or
+    ``fe`` (the finite-element sheet, each evaluation a simulation of about a minute: use
+    ``time_limit``).
 
     ``surface`` is the target made ready for distances (:class:`kiri_inverse.forward.distance.Surface`;
     made here if not given); ``stations`` its measured geodesics (measured here if not
@@ -163,7 +191,7 @@ def map_tuned(
                 raise _OutOfTime
             try:
                 solved[key] = tuned_distance(precursor(a), surface, points, target.length, ribbons, min_cut,
-                                             segments)
+                                             segments, model)
             except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
                 solved[key] = np.inf
             if not best or solved[key] < best[0][0]:
@@ -175,7 +203,7 @@ def map_tuned(
     start = np.zeros(bumps)
     start_distance = distance(start)
     if not np.isfinite(start_distance):
-        raise InfeasibleError("the mechanics model cannot be solved for the isometric precursor, so it cannot be tuned")
+        raise InfeasibleError(f"the {model} model cannot be solved for the isometric precursor, so it cannot be tuned")
     simplex = np.vstack([start, TUNE_STEP * np.eye(bumps)])
     stopped_early = False
     try:
@@ -196,4 +224,5 @@ def map_tuned(
         distance=float(nearest),
         evaluations=len(solved),
         stopped_early=stopped_early,
+        model=model,
     )

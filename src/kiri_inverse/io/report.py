@@ -79,6 +79,7 @@ def design_report(design: Design) -> dict[str, Any]:
             "distance_fraction": design.precursor.distance,
             "evaluations": design.precursor.evaluations,
             "stopped_early": design.precursor.stopped_early,
+            "model": design.precursor.model,
         },
         "check": None if design.distances is None else {"model": design.model, "pull_n": design.pull,
                                                   **design.distances.as_dict()},
@@ -206,7 +207,7 @@ def _method_line(method: str, precursor: Precursor) -> str:
     """The summary's line on how the precursor was found (up to its strain)."""
     if isinstance(precursor, Tuned):
         return (f"tuned       ribbons x {precursor.factors.min():.3f}..{precursor.factors.max():.3f} of their "
-                f"geodesics, model's shape {100 * precursor.start_distance:.2f} % -> "
+                f"geodesics, {precursor.model} model's shape {100 * precursor.start_distance:.2f} % -> "
                 f"{100 * precursor.distance:.2f} % from the target in {precursor.evaluations} solves"
                 f"{' (stopped at the time limit)' if precursor.stopped_early else ''};   ")
     if method == "isometric":
