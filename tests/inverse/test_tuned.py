@@ -92,7 +92,8 @@ def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
 
 @pytest.mark.slow
 def test_tuned_under_the_fe_model_measures_the_fe_shape():
-    # Two evaluations under the fe model (the isometric start and one more): the start's
+    # Two evaluations under the fe model from the design tuned under the mechanics model
+    # (the fe simulation of the vase's isometric precursor does not converge): the start's
     # distance is the fe shape's, not the mechanics model's (a model not passed down to the
     # evaluations would give the latter).
     pytest.importorskip("openseespy.opensees")
@@ -100,18 +101,19 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape():
     from kiri_inverse.core.geometry import sample_surface
     from kiri_inverse.defaults import TUNE_SAMPLES, TUNE_SEED
     from kiri_inverse.forward.distance import Surface
-    from kiri_inverse.inverse.isometric import map_isometric, measure_stations
+    from kiri_inverse.inverse.isometric import measure_stations
     from kiri_inverse.inverse.tuned import map_tuned, tuned_distance
 
     from ..conftest import ROOT
 
     target = ki.design(ROOT / "targets" / "vase.stl", check=False).target
-    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=2, stations=measure_stations(target), model="fe")
+    stations = measure_stations(target)
+    under_mechanics = map_tuned(target, Ribbons(PET, 1.5, 1.5), stations=stations)
+    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=2, stations=stations, model="fe",
+                      start=under_mechanics.weights)
     assert tuned.model == "fe" and tuned.evaluations == 2 and tuned.distance <= tuned.start_distance
     surface = Surface(target.vertices, target.faces)
     points = sample_surface(surface.triangles, TUNE_SAMPLES, TUNE_SEED)
-    isometric = map_isometric(target)
-    under = {model: tuned_distance(isometric, surface, points, target.length, Ribbons(PET, 1.5, 1.5), model=model)
-             for model in ("fe", "mechanics")}
-    assert tuned.start_distance == pytest.approx(under["fe"], rel=1e-9)
-    assert abs(under["fe"] - under["mechanics"]) > 1e-3
+    fe = tuned_distance(under_mechanics, surface, points, target.length, Ribbons(PET, 1.5, 1.5), model="fe")
+    assert tuned.start_distance == pytest.approx(fe, rel=1e-9)
+    assert abs(fe - under_mechanics.distance) > 1e-3

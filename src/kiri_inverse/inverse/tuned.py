@@ -70,9 +70,12 @@ class Tuned(Precursor):
         The target's stations (design frame, mm).
     factors : (n,) float
         Each station's ribbon length over its geodesic.
+    weights : (bumps,) float
+        The hat functions' ``a_j``: ``factors = exp(sum_j a_j h_j)``.
     start_distance, distance : float
         The RMS distance (both ways, over the target's length) of the model's shape from
-        the target, for the isometric precursor and for the tuned one.
+        the target, for the search's start (the isometric precursor; under the fe model the
+        one tuned under the mechanics model) and for the tuned one.
     evaluations : int
         How many precursors the model was solved for.
     stopped_early : bool
@@ -83,6 +86,7 @@ class Tuned(Precursor):
 
     stations: Array
     factors: Array
+    weights: Array
     start_distance: float
     distance: float
     evaluations: int
@@ -151,11 +155,17 @@ def map_tuned(
     time_limit: float | None = None,
     progress: Callable[[int, int], None] | None = None,
     model: str = TUNE_MODELS[0],
+    start: Array | None = None,
 ) -> Tuned:
     """The isometric precursor of ``target`` with its ribbons' lengths tuned so that the
     ``model``'s shape comes nearest the target (see the module's text): ``mechanics``, or
     ``fe`` (the finite-element sheet, each evaluation a simulation of about a minute: use
     ``time_limit``).
+
+    The search starts from the weights ``start`` (default: the isometric precursor's, 0;
+    under the fe model, whose simulation of the isometric precursors of the shipped
+    targets does not converge, from those tuned under the mechanics model first, that
+    search bounded by ``time_limit`` too).
 
     ``surface`` is the target made ready for distances (:class:`kiri_inverse.forward.distance.Surface`;
     made here if not given); ``stations`` its measured geodesics (measured here if not
@@ -180,6 +190,10 @@ def map_tuned(
     def precursor(a: Array) -> Precursor:
         return precursor_from_lengths(measured, measured.lengths * np.exp(a @ hats))
 
+    if start is None and model != TUNE_MODELS[0]:
+        start = map_tuned(target, ribbons, min_cut, surface, bumps, evaluations, segments, measured, time_limit,
+                          progress).weights
+
     solved: dict[bytes, float] = {}  # Nelder-Mead asks for its start again: each point is solved once
     best: list[tuple[float, Array]] = []  # the nearest so far, and where
     deadline = None if time_limit is None else time.monotonic() + time_limit
@@ -200,11 +214,12 @@ def map_tuned(
                 progress(len(solved), evaluations)
         return solved[key]
 
-    start = np.zeros(bumps)
+    start = np.zeros(bumps) if start is None else np.asarray(start, dtype=float)
     start_distance = distance(start)
     if not np.isfinite(start_distance):
-        raise InfeasibleError(f"the {model} model cannot be solved for the isometric precursor, so it cannot be tuned")
-    simplex = np.vstack([start, TUNE_STEP * np.eye(bumps)])
+        raise InfeasibleError(f"the {model} model cannot be solved for the precursor the search starts from, "
+                              "so it cannot be tuned")
+    simplex = np.vstack([start, start + TUNE_STEP * np.eye(bumps)])
     stopped_early = False
     try:
         minimize(distance, start, method="Nelder-Mead",
@@ -220,6 +235,7 @@ def map_tuned(
         eps_re=found.eps_re,
         stations=measured.x,
         factors=np.exp(where @ hats),
+        weights=where,
         start_distance=start_distance,
         distance=float(nearest),
         evaluations=len(solved),
