@@ -23,8 +23,7 @@ evaluation is one solve of the model (0.15-0.6 s on the shipped targets).
 Tuned under the fe model instead (``model="fe"``,
 :func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
 simulation of the sheet as cut (40-100 s on the shipped targets); a precursor whose
-simulation does not converge, or puts a ribbon off the branch it was seeded on, counts
-as no sheet.
+simulation does not converge counts as no sheet.
 """
 
 from __future__ import annotations
@@ -120,11 +119,14 @@ def tuned_distance(
     target: the RMS of the distances from ``target_points`` (on the target) to the shape
     and from as many points on the shape to the ``target`` surface, over ``length``.
 
+    The fe model's shape is measured as it comes out, ribbons off the branch they were
+    seeded on (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`) included: the
+    distance is that of the sheet that would be cut.
+
     Raises
     ------
     InfeasibleError
-        No shape: the model does not converge, or (the fe model) a ribbon of its shape left
-        the branch it was seeded on (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
+        No shape: the model does not converge.
     """
     pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
     if model == "mechanics":
@@ -136,8 +138,6 @@ def tuned_distance(
         from ..forward.models import predict
 
         shape = predict(pattern, precursor.eps_re, model, ribbons.material)
-        if any(len(off) for off in shape.off_branch()):
-            raise InfeasibleError("a ribbon of the simulated shape left its seeded branch")
     on_shape = Surface(shape.vertices, shape.faces, len(target_points), TUNE_SEED)
     both = np.concatenate([target.distance(on_shape.samples), on_shape.distance(target_points)])
     return float(np.sqrt(np.mean(both**2)) / length)
