@@ -2,7 +2,7 @@
 and the mechanics model's solve.
 
     python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--mechanics-runs 3]
-                             [--out outputs/benchmark.md]
+                             [--fe-runs 2] [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -18,10 +18,17 @@ exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
 - prints a table with the ratios and the geodesic errors and writes it as Markdown.
 
 Then it times the mechanics model's solve (:func:`kiri_inverse.forward.mechanics.solve`,
-its default 160 chain segments, from the affine start; median of ``--mechanics-runs``) on
-the paper's 60 mm circle at strain 0.30 and the paper-like biconcave sheet at 1.0 (0.75 mm
-ribbons and boundary), and on the circle at 0.30 with ribbons 0.5 to 3 mm wide (the
-boundary ribbon 1.5 mm): how the solve's time grows with the number of ribbons.
+its default 160 chain segments; median of ``--mechanics-runs``) on the paper's 60 mm
+circle at strain 0.30 and the paper-like biconcave sheet at 1.0 (0.75 mm ribbons and
+boundary), and on the circle at 0.30 with ribbons 0.5 to 3 mm wide (the boundary ribbon
+1.5 mm): how the solve's time grows with the number of ribbons. Each from the affine
+start (SLSQP) and from the solution at the strain 0.01 lower (Newton's method, and SLSQP
+from the same start), in turn; then two strain paths (``force_curve``) by either.
+
+Last, the check of a shipped design under the fe model beside the mechanics model: the
+shipped vase's Eq. 4 design at its eps_re, the two models' predictions
+(:func:`kiri_inverse.forward.models.predict`) run in turn ``--fe-runs`` times (needs the
+``fe`` extra): each model's median seconds and the median of the pairs' ratios.
 """
 
 from __future__ import annotations
@@ -96,6 +103,8 @@ def main() -> None:
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
     parser.add_argument("--mechanics-runs", type=int, default=3,
                         help="times each mechanics solve is run (median; 0 skips them; default 3)")
+    parser.add_argument("--fe-runs", type=int, default=2,
+                        help="times the fe and the mechanics checks of the vase are run in turn (0 skips; default 2)")
     parser.add_argument("--naive-runs", type=int, default=3,
                         help="times the baseline is built per size, between the command's runs (median; default 3)")
     args = parser.parse_args()
@@ -178,6 +187,8 @@ def main() -> None:
             )
     if args.mechanics_runs > 0:
         lines += ["", *mechanics_lines(args.mechanics_runs)]
+    if args.fe_runs > 0:
+        lines += ["", *fe_lines(args.fe_runs)]
     text = "\n".join(lines) + "\n"
     print(text)
     args.out.write_text(text)
@@ -185,35 +196,96 @@ def main() -> None:
 
 def mechanics_lines(runs: int) -> list[str]:
     """The mechanics solves' table (Markdown lines): seconds (median of ``runs``) and what
-    each solution is (ribbons, how many taut, energy, reaction force)."""
+    each solution is (ribbons, how many taut, energy, reaction force); beside them, the
+    solve from the solution at a strain 0.01 lower by Newton's method and by SLSQP (the
+    three solves in turn, so that they see the machine alike); and two strain paths."""
     from kiri_inverse.fabrication.material import material
     from kiri_inverse.fabrication.pattern import make_pattern
     from kiri_inverse.fabrication.ribbons import Ribbons
-    from kiri_inverse.forward.mechanics import solve
+    from kiri_inverse.forward.mechanics import force_curve, solve
     from kiri_inverse.forward.primitives import biconcave, paper_biconcave, precursor_outline
 
     import inspect
 
     stock, spec, circle = material(), paper_biconcave(), precursor_outline("circle:60")
-    cases = [(f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}", biconcave(*spec), 1.0, 0.75, 0.75)]
+    bic = f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}"
+    cases = [(bic, biconcave(*spec), 1.0, 0.75, 0.75)]
     cases += [("circle:60", circle, 0.30, ribbon, 1.5) for ribbon in (0.5, 0.75, 1.0, 1.5, 2.0, 3.0)]
     segments = inspect.signature(solve).parameters["segments"].default
     lines = [
-        f"Mechanics model, one solve from the affine start ({segments} chain segments; median of {runs}):",
+        f"Mechanics model, one solve ({segments} chain segments; median of {runs}): from the affine start "
+        "(SLSQP), and from the solution at the strain 0.01 lower by Newton's method and by SLSQP, the three "
+        "in turn:",
         "",
-        "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | solve (s) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | solve (s) | "
+        "warm, Newton (s) | warm, SLSQP (s) | Newton's speed-up over the solve |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, outline, eps, width, boundary in cases:
         pattern = make_pattern(outline, width, boundary)
-        seconds = []
+        ribbons = Ribbons(stock, width, boundary)
+        start = solve(pattern.boundary, pattern.stations, eps - 0.01, ribbons).phi
+        seconds: dict[str, list[float]] = {"cold": [], "newton": [], "slsqp": []}
         for _ in range(runs):
-            start = time.perf_counter()
-            solution = solve(pattern.boundary, pattern.stations, eps, Ribbons(stock, width, boundary))
-            seconds.append(time.perf_counter() - start)
+            for kind in seconds:
+                begin = time.perf_counter()
+                solution = solve(pattern.boundary, pattern.stations, eps, ribbons,
+                                 start=None if kind == "cold" else start, solver="slsqp" if kind == "slsqp" else "newton")
+                seconds[kind].append(time.perf_counter() - begin)
+                if kind == "newton" and solution.minimizer != "newton":
+                    raise SystemExit(f"Newton's method did not converge on {name} at {eps}")
+        cold, newton, slsqp = (statistics.median(seconds[kind]) for kind in seconds)
         lines.append(f"| {name} | {eps:.2f} | {width:g} / {boundary:g} | {len(pattern.stations)} | {solution.taut} | "
-                     f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {statistics.median(seconds):.3f} |")
+                     f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {cold:.3f} | {newton:.4f} | "
+                     f"{slsqp:.3f} | {cold / newton:.0f}x |")
         print(lines[-1], file=sys.stderr)
+    paths = [("circle:60", circle, np.linspace(0.05, 0.30, 6), 1.5), (bic, biconcave(*spec), np.linspace(0.2, 1.0, 5), 0.75)]
+    lines += ["", "Strain paths (`force_curve`, each strain from the last solution; median of "
+              f"{runs}, in turn):", "", "| sheet | strains | Newton (s) | SLSQP (s) | speed-up |", "| --- | --- | --- | --- | --- |"]
+    for name, outline, strains, width in paths:
+        pattern = make_pattern(outline, width, width)
+        seconds = {"newton": [], "slsqp": []}
+        for _ in range(runs):
+            for kind in seconds:
+                begin = time.perf_counter()
+                force_curve(pattern.boundary, pattern.stations, strains, Ribbons(stock, width, width), segments, solver=kind)
+                seconds[kind].append(time.perf_counter() - begin)
+        newton, slsqp = (statistics.median(seconds[kind]) for kind in seconds)
+        lines.append(f"| {name} | {strains[0]:g} to {strains[-1]:g} ({len(strains)}) | {newton:.3f} | {slsqp:.3f} | "
+                     f"{slsqp / newton:.0f}x |")
+        print(lines[-1], file=sys.stderr)
+    return lines
+
+
+def fe_lines(runs: int) -> list[str]:
+    """The fe model's check of the shipped vase beside the mechanics model's (Markdown
+    lines): the two predictions run in turn ``runs`` times."""
+    from importlib.util import find_spec
+
+    from kiri_inverse import design
+    from kiri_inverse.forward.models import predict
+
+    if find_spec("openseespy") is None:
+        return ["The fe model's check: not timed (the `fe` extra is not installed)."]
+    made = design(ROOT / "targets" / "vase.stl", check=False)
+    seconds: dict[str, list[float]] = {"fe": [], "mechanics": []}
+    for _ in range(runs):
+        for model in seconds:  # in turn, so that both see the machine alike
+            start = time.perf_counter()
+            predict(made.pattern, made.eps_re, model, made.material)
+            seconds[model].append(time.perf_counter() - start)
+    ratios = [fe / mechanics for fe, mechanics in zip(seconds["fe"], seconds["mechanics"])]
+    lines = [
+        f"The check of a shipped design under the fe model: the vase's Eq. 4 design at eps_re {made.eps_re:.3f} "
+        f"({len(made.pattern.stations)} ribbons), the fe and the mechanics predictions run in turn {runs} times:",
+        "",
+        "| model | seconds (median) |",
+        "| --- | --- |",
+        *(f"| {model} | {statistics.median(values):.2f} |" for model, values in seconds.items()),
+        "",
+        f"fe / mechanics: {statistics.median(ratios):.0f}x (median of the pairs' ratios).",
+    ]
+    print(*lines, sep="\n", file=sys.stderr)
     return lines
 
 

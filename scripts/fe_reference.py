@@ -8,12 +8,16 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    paper-like biconcave sheet at 1.47 with 0.75 mm ribbons): the strain the
    finite-element run reaches, and at the paper's strain, or where the run stops short
    of it at the largest multiple of 0.05 it reaches, each model's grip force, largest
-   rise, K at C and the sheet's lowest point.
+   rise, K at C and the sheet's lowest point (a run to a lower strain takes other steps
+   and may stop short of it as well: then at 0.05 lower again); and how far the affine and the mechanics
+   models' shapes are from the fe shape.
 2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
    each model's shape to the target (target -> shape RMS, shape -> target RMS, and the
-   largest of the two ways), as a share of the target's length.
+   largest of the two ways), as a share of the target's length; and, where the fe run
+   converges, how far the affine and the mechanics models' shapes are from the fe shape.
 3. The mesh: the vase's Eq. 4 design under the fe model at the default mesh and at half
-   the element sizes.
+   the element sizes, with the ribbons that left their seeded branch
+   (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
 Takes about half an hour on two cores.
@@ -46,6 +50,33 @@ BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
 
 
+def apart(shape, reference, length: float) -> str:  # noqa: ANN001 - two Predicted
+    """How far ``shape`` is from ``reference``: the RMS of the distances both ways (from
+    points on each to the other surface), as a share of ``length`` (%)."""
+    on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
+    on_reference = Surface(reference.vertices, reference.faces, CHECK_SAMPLES, CHECK_SEED + 1)
+    both = np.concatenate([on_reference.distance(on_shape.samples), on_shape.distance(on_reference.samples)])
+    return f"{100 * np.sqrt(np.mean(both**2)) / length:.2f}"
+
+
+def from_fe(shapes: dict, length: float) -> str:
+    """The affine and the mechanics models' shapes' distance to the fe shape (``apart``),
+    as the tables print it."""
+    return " / ".join(apart(shapes[model], shapes["fe"], length) for model in MODELS[:2])
+
+
+def nearer(rows: list[list[str]], label) -> list[str]:  # noqa: ANN001 - row -> its name
+    """Which of the affine and the mechanics models is nearer the fe shape on each row whose
+    last cell holds both distances (``from_fe``), as phrases."""
+    phrases = []
+    for row in rows:
+        if " / " in row[-1]:
+            affine, mechanics = (float(v) for v in row[-1].split(" / "))
+            model, near, far = ("mechanics", mechanics, affine) if mechanics < affine else ("affine", affine, mechanics)
+            phrases.append(f"{label(row)}: the {model} model ({near:.2f} against {far:.2f} %)")
+    return phrases
+
+
 def reach(precursor: str, strain: float, width: float):  # -> (float, ForwardDesign | None)
     """The strain the fe model reaches on the way to ``strain``, and its shape there when
     it converges (``strain`` itself then)."""
@@ -61,25 +92,31 @@ def basic_rows() -> list[list[str]]:
         start = time.perf_counter()
         reached, fe_shape = reach(precursor, strain, width)
         compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
+        # A run to a lower strain takes other steps, and may stop short of it too: then 0.05 lower.
+        while fe_shape is None and compared > 0:
+            fe_shape = reach(precursor, compared, width)[1]
+            compared = compared if fe_shape is not None else compared - 0.05
         cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
-        if compared <= 0:
-            rows.append(cells + ["-"] * 4)
+        if fe_shape is None:
+            rows.append(cells + ["-"] * 5)
             continue
-        shapes = {model: fe_shape if model == "fe" and fe_shape is not None else
+        shapes = {model: fe_shape if model == "fe" else
                   forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
-                  for model in MODELS}  # the fe run that reached the strain is not made twice
+                  for model in MODELS}
         forces = " / ".join(f"{shapes[m].predicted.force:.3f}" for m in MODELS[1:])
         rises = " / ".join(f"{np.max(np.abs(shapes[m].predicted.rises)):.2f}" for m in MODELS)
         gauss = " / ".join(f"{shapes[m].curvature.normalized_centre_gaussian:+.3f}" for m in MODELS)
         lowest = " / ".join(f"{shapes[m].predicted.vertices[:, 2].min():.2f}" for m in MODELS)
-        rows.append(cells + [forces, rises, gauss, lowest])
+        fe_length = float(np.ptp(shapes["fe"].predicted.vertices[:, 0]))
+        near = from_fe({m: shapes[m].predicted for m in MODELS}, fe_length)
+        rows.append(cells + [forces, rises, gauss, lowest, near])
         print(" | ".join(rows[-1]), f"({time.perf_counter() - start:.0f} s)", flush=True)  # noqa: T201
     return rows
 
 
-def distance(made, model: str) -> tuple[str, float]:  # noqa: ANN001 - a Design
-    """The design's shape under ``model`` against its target, as the table prints it, and
-    the seconds the model took."""
+def distance(made, model: str):  # noqa: ANN001, ANN201 - a Design; (str, float, Predicted)
+    """The design's shape under ``model`` against its target, as the table prints it, the
+    seconds the model took, and the shape."""
     target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
     start = time.perf_counter()
     predicted = predict(made.pattern, made.eps_re, model, made.material)
@@ -87,8 +124,9 @@ def distance(made, model: str) -> tuple[str, float]:  # noqa: ANN001 - a Design
     on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
     d = compare(on_predicted, predicted.backbone, target, made.curves.backbone, made.target.length)
     worst = max(d.to_predicted_max, d.to_target_max)
+    off = sum(map(len, predicted.off_branch()))
     return (f"{100 * d.to_predicted_rms / d.length:.2f} ({100 * d.to_target_rms / d.length:.2f}; "
-            f"{100 * worst / d.length:.1f})"), seconds
+            f"{100 * worst / d.length:.1f})" + (f", {off} ribbons off their branch" if off else "")), seconds, predicted
 
 
 def design_rows() -> tuple[list[list[str]], list[str]]:
@@ -96,15 +134,15 @@ def design_rows() -> tuple[list[list[str]], list[str]]:
     for name in TARGETS:
         for method in METHODS:
             made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
-            cells, seconds = [name, method, f"{made.eps_re:.3f}"], {}
+            cells, seconds, shapes = [name, method, f"{made.eps_re:.3f}"], {}, {}
             for model in MODELS:
                 start = time.perf_counter()
                 try:
-                    text, seconds[model] = distance(made, model)
+                    text, seconds[model], shapes[model] = distance(made, model)
                 except InfeasibleError as error:
                     text, seconds[model] = f"no shape: {error}", time.perf_counter() - start
                 cells.append(text)
-            rows.append(cells)
+            rows.append(cells + [from_fe(shapes, made.target.length) if "fe" in shapes else "-"])
             given_up = "" if cells[-1].startswith(tuple("0123456789")) else " (to give up)"
             times.append(f"{name} {method}: fe {seconds['fe']:.0f} s{given_up}, mechanics {seconds['mechanics']:.2f} s, "
                          f"{seconds['fe'] / seconds['mechanics']:.0f}x")
@@ -128,9 +166,10 @@ def mesh_rows() -> list[list[str]]:
         shape = run.predicted
         on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
         d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
+        against, higher = shape.off_branch()
         rows.append([f"{element:g}", f"{segments}", f"{run.nodes}", f"{shape.force:.4f}",
                      f"{np.max(np.abs(shape.rises)):.3f}", f"{100 * d.to_predicted_rms / d.length:.2f}",
-                     f"{seconds:.0f}"])
+                     f"{len(against)} / {len(higher)}", f"{seconds:.0f}"])
         print(" | ".join(rows[-1]), flush=True)  # noqa: T201
     return rows
 
@@ -142,20 +181,31 @@ def main() -> None:
     lines = [
         "The paper's basic precursors. Each figure is given affine / mechanics / fe (the force: "
         "mechanics / fe, N); K at C as K a^2; the lowest point of the sheet below its clamps (mm). "
-        "Compared at the paper's strain, or at the largest multiple of 0.05 the fe run reaches:",
+        "Compared at the paper's strain, or at the largest multiple of 0.05 the fe run reaches (and a run "
+        "to that strain reaches too). "
+        "The last column: how far the affine / the mechanics model's shape is from the fe shape "
+        "(RMS of the distances both ways, % of the fe shape's length):",
         "",
         *table(["precursor", "paper's strain", "fe reaches", "compared at", "force (N)", "largest rise (mm)",
-                "K a^2 at C", "lowest z (mm)"], basic),
+                "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
         "",
         "The shipped designs: target -> shape RMS (shape -> target RMS; the largest of both ways), "
-        "% of the target's length:",
+        "% of the target's length; the last column: how far the affine / the mechanics model's shape "
+        "is from the fe shape (RMS both ways, % of the target's length):",
         "",
-        *table(["target", "method", "eps_re", *(f"{model} model" for model in MODELS)], designs),
+        *table(["target", "method", "eps_re", *(f"{model} model" for model in MODELS), "from the fe shape (%)"],
+               designs),
+        "",
+        "Nearer the fe shape, where the fe run reaches the strain: "
+        + "; ".join(nearer(basic, lambda row: f"{row[0]} at {row[3]}")
+                    + nearer(designs, lambda row: f"{row[0]} {row[1]}")) + ".",
         "",
         "The fe model's mesh, on the vase's Eq. 4 design (largest element along the boundary ribbon, "
-        "elements a ribbon; distance as above, target -> shape RMS):",
+        "elements a ribbon; distance as above, target -> shape RMS; off their branch: the buckled ribbons "
+        "gone to the other side than seeded / not in their first mode):",
         "",
-        *table(["element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)", "seconds"], mesh),
+        *table(["element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)", "off their branch",
+                "seconds"], mesh),
         "",
         "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
         "",
