@@ -53,7 +53,7 @@ def test_a_design_with_round_ends_is_held_and_pops_up() -> None:
     ribbons at the neck, 25 and 24 mm long, end 0.25 and 0.35 mm below their chords.)"""
     eps_re = json.loads((ROOT / "outputs" / "vase.json").read_text())["eps_re"]
     shape = forward_design(str(ROOT / "outputs" / "vase.dxf"), eps_re, model="fe").predicted
-    buckled = np.abs(shape.rises) >= fe_sheet.FLAT_RISE * shape.lengths
+    buckled = shape.buckled
     assert shape.force > 0.0 and buckled.sum() > 0.8 * len(buckled)
     assert np.all(shape.rises[buckled] > 0.0)
     assert [len(off) for off in shape.off_branch()] == [0, 0]

@@ -91,6 +91,13 @@ class Predicted:
     force: float | None = None
     pops: Array | None = None
 
+    @property
+    def buckled(self) -> npt.NDArray[np.bool_]:
+        """Which ribbons have buckled: a rise at least ``FLAT_RISE`` of their length."""
+        from ..defaults import FLAT_RISE
+
+        return np.abs(self.rises) >= FLAT_RISE * self.lengths
+
     def off_branch(self) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
         """The ribbons not on the branch they were meant for: those buckled (rise at least
         ``FLAT_RISE`` of their length) to the other side than ``pops`` says, and those not
@@ -98,9 +105,7 @@ class Predicted:
         away from their middle: an S, a double bow). Indices into ``stations``; the affine
         and the mechanics models put every ribbon on its branch by construction, a
         simulation need not."""
-        from ..defaults import FLAT_RISE
-
-        buckled = np.abs(self.rises) >= FLAT_RISE * self.lengths
+        buckled = self.buckled
         seeds = np.ones(len(self.rises)) if self.pops is None else np.asarray(self.pops)
         against = np.flatnonzero(buckled & (np.sign(self.rises) != np.sign(seeds)))
         ends = self.ribbons[:, [0], :], self.ribbons[:, [-1], :]

@@ -315,9 +315,9 @@ def design(
         (:mod:`kiri_inverse.inverse.tuned`; about a minute on the shipped targets, and twice that
         with ``sheet_length``).
     model : {"affine", "mechanics", "fe"}, optional
-        The forward model of the check (:mod:`kiri_inverse.forward.models`); default
-        ``mechanics`` for the ``tuned`` method (the model it was tuned under), ``affine``
-        for the others. Not with ``check=False``.
+        The forward model of the check (:mod:`kiri_inverse.forward.models`); default for
+        the ``tuned`` method the model it is tuned under (``tune_model``), ``affine`` for
+        the others. Not with ``check=False``.
     tune_model : {"mechanics", "fe"}
         For the ``tuned`` method: the forward model it is tuned under (``fe``: a
         finite-element simulation per evaluation, 40-100 s each on the shipped targets,

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .. import __version__
-from ..defaults import FLAT_RISE, UNITS
+from ..defaults import UNITS
 from ..inverse.tuned import Tuned
 
 if TYPE_CHECKING:
@@ -147,14 +147,14 @@ def branch_line(predicted: Predicted) -> str:
     """The summary's line on the ribbons of a simulated shape that left their seeded
     branch (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`), by their stations."""
     against, higher = predicted.off_branch()
-    buckled = int(np.count_nonzero(np.abs(predicted.rises) >= FLAT_RISE * predicted.lengths))
+    buckled = int(np.count_nonzero(predicted.buckled))
     if not len(against) and not len(higher):
         return (f"branch      every buckled ribbon ({buckled} of {len(predicted.stations)}) to the side it was "
                 "seeded on, in its first mode")
     parts = [f"{len(picked)} {what} (at {', '.join(f'{x:+.1f}' for x in predicted.stations[picked])} mm from the middle)"
              for picked, what in ((against, "to the other side than seeded"), (higher, "not in their first mode"))
              if len(picked)]
-    return f"branch      of {buckled} buckled ribbons, " + "; ".join(parts) + " ** OFF ITS BRANCH **"
+    return f"branch      of {buckled} buckled ribbons, " + "; ".join(parts) + "  ** OFF THEIR BRANCH **"
 
 
 def forward_report(result: ForwardDesign) -> dict[str, Any]:
