@@ -383,8 +383,9 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
     spec = importlib.util.spec_from_file_location("benchmark", Path(__file__).parents[2] / "benchmarks" / "run.py")
     benchmark = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(benchmark)
-    rows = [line.split(" | ") for line in benchmark.mechanics_lines(1) if line.startswith("| circle") or
-            line.startswith("| biconcave")]
+    lines = benchmark.mechanics_lines(1)
+    first = lines[: lines.index("", 3)]  # the one-solve table, before the strain paths'
+    rows = [line.split(" | ") for line in first if line.startswith("| circle") or line.startswith("| biconcave")]
     assert [row[0] for row in rows] == ["| biconcave:40x48.33:21.04"] + ["| circle:60"] * 6
     ribbons = [int(row[3]) for row in rows[1:]]
     assert ribbons == sorted(ribbons, reverse=True) and ribbons[3] == len(make_pattern(precursor_outline("circle:60"), 1.5, 1.5).stations)

@@ -106,14 +106,17 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape():
 
     from ..conftest import ROOT
 
+    from kiri_inverse.fabrication.rules import Rules
+
     target = ki.design(ROOT / "targets" / "vase.stl", check=False).target
     stations = measure_stations(target)
-    under_mechanics = map_tuned(target, Ribbons(PET, 1.5, 1.5), stations=stations)
-    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=2, stations=stations, model="fe",
+    min_cut = Rules().min_cut  # the design's own cut pattern (with min_cut 0 the fe run stops short)
+    under_mechanics = map_tuned(target, Ribbons(PET, 1.5, 1.5), min_cut, stations=stations)
+    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), min_cut, evaluations=2, stations=stations, model="fe",
                       start=under_mechanics.weights)
     assert tuned.model == "fe" and tuned.evaluations == 2 and tuned.distance <= tuned.start_distance
     surface = Surface(target.vertices, target.faces)
     points = sample_surface(surface.triangles, TUNE_SAMPLES, TUNE_SEED)
-    fe = tuned_distance(under_mechanics, surface, points, target.length, Ribbons(PET, 1.5, 1.5), model="fe")
+    fe = tuned_distance(under_mechanics, surface, points, target.length, Ribbons(PET, 1.5, 1.5), min_cut, model="fe")
     assert tuned.start_distance == pytest.approx(fe, rel=1e-9)
     assert abs(fe - under_mechanics.distance) > 1e-3
