@@ -389,4 +389,4 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
     assert [row[0] for row in rows] == ["| biconcave:40x48.33:21.04"] + ["| circle:60"] * 6
     ribbons = [int(row[3]) for row in rows[1:]]
     assert ribbons == sorted(ribbons, reverse=True) and ribbons[3] == len(make_pattern(precursor_outline("circle:60"), 1.5, 1.5).stations)
-    assert all(float(row[-1].rstrip(" |")) > 0 for row in rows)
+    assert all(float(row[7]) > 0 and float(row[8]) > 0 for row in rows)  # the solves' seconds, cold and warm
