@@ -286,15 +286,16 @@ class _Energy:
     def stiffness(self) -> tuple[float, float, float]:
         return self.boundary_stiffness, self.ribbon_stiffness, self.lateral
 
-    def stretch(self, phi: Array) -> Array:
-        end = self.chain.nodes(phi)[-1]
+    def stretch(self, phi: Array, nodes: Array | None = None) -> Array:
+        end = (self.chain.nodes(phi) if nodes is None else nodes)[-1]
         return np.array([end[0] - self.target, end[1]])
 
     def stretch_jacobian(self, phi: Array) -> Array:
         return self.chain.steps * np.vstack([-np.sin(phi), np.cos(phi)])
 
-    def slack(self, phi: Array) -> Array:
-        return np.concatenate([self.chain.lengths - 2.0 * self.chain.attachment_y(phi), self.chain.nodes(phi)[1:-1, 1]])
+    def slack(self, phi: Array, nodes: Array | None = None) -> Array:
+        heights = (self.chain.nodes(phi) if nodes is None else nodes)[:, 1]
+        return np.concatenate([self.chain.lengths - 2.0 * self.chain.attachments(heights), heights[1:-1]])
 
     def slack_jacobian(self, phi: Array) -> Array:
         rises = self.chain.steps * np.cos(phi)
@@ -302,8 +303,9 @@ class _Energy:
 
     def at(self, phi: Array) -> sqp.Point:
         energy, gradient = energy_terms(phi, self.chain, *self.stiffness)
-        return sqp.Point(energy, gradient, self.stretch(phi), self.stretch_jacobian(phi), self.slack(phi),
-                         self.slack_jacobian(phi))
+        nodes = self.chain.nodes(phi)  # once for both sets of constraints
+        return sqp.Point(energy, gradient, self.stretch(phi, nodes), self.stretch_jacobian(phi),
+                         self.slack(phi, nodes), self.slack_jacobian(phi))
 
     def hessian(self, phi: Array, point: sqp.Point, y: Array, z: Array) -> Array:
         # The constraints are sums of the segments' steps cos phi or steps sin phi: their
