@@ -196,9 +196,9 @@ def main() -> None:
 
 def mechanics_lines(runs: int) -> list[str]:
     """The mechanics solves' table (Markdown lines): seconds (median of ``runs``) and what
-    each solution is (ribbons, how many taut, energy, reaction force); beside them, the
-    solve from the solution at a strain 0.01 lower by Newton's method and by SLSQP (the
-    three solves in turn, so that they see the machine alike); and two strain paths."""
+    each solution is (ribbons, how many taut, energy, reaction force): from the affine start
+    by SLSQP and by Newton's method, and from the solution at a strain 0.01 lower by both (the
+    four solves in turn, so that they see the machine alike); and two strain paths."""
     from kiri_inverse.fabrication.material import material
     from kiri_inverse.fabrication.pattern import make_pattern
     from kiri_inverse.fabrication.ribbons import Ribbons
@@ -213,34 +213,35 @@ def mechanics_lines(runs: int) -> list[str]:
     cases += [("circle:60", circle, 0.30, ribbon, 1.5) for ribbon in (0.5, 0.75, 1.0, 1.5, 2.0, 3.0)]
     segments = inspect.signature(solve).parameters["segments"].default
     lines = [
-        f"Mechanics model, one solve ({segments} chain segments; median of {runs}): from the affine start "
-        "(SLSQP), and from the solution at the strain 0.01 lower by Newton's method and by SLSQP, the three "
-        "in turn:",
+        f"Mechanics model, one solve ({segments} chain segments; median of {runs}): from the affine start by "
+        "SLSQP (the solver before Newton's method) and by Newton's method (the default), and from the solution at "
+        "the strain 0.01 lower by Newton's method and by SLSQP, the four in turn:",
         "",
-        "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | solve (s) | "
-        "warm, Newton (s) | warm, SLSQP (s) | Newton's speed-up over the solve |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| sheet | strain | ribbon / boundary width (mm) | ribbons | taut | energy (N mm) | force (N) | SLSQP (s) | "
+        "Newton (s) | warm, Newton (s) | warm, SLSQP (s) | Newton's speed-up over SLSQP, cold / warm |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name, outline, eps, width, boundary in cases:
         pattern = make_pattern(outline, width, boundary)
         ribbons = Ribbons(stock, width, boundary)
         start = solve(pattern.boundary, pattern.stations, eps - 0.01, ribbons).phi
-        seconds: dict[str, list[float]] = {"cold": [], "newton": [], "slsqp": []}
+        seconds: dict[tuple[str, bool], list[float]] = {(kind, warm): [] for warm in (False, True)
+                                                        for kind in ("slsqp", "newton")}
         for _ in range(runs):
-            for kind in seconds:
+            for kind, warm in seconds:
                 begin = time.perf_counter()
-                solution = solve(pattern.boundary, pattern.stations, eps, ribbons,
-                                 start=None if kind == "cold" else start, solver="slsqp" if kind == "slsqp" else "newton")
-                seconds[kind].append(time.perf_counter() - begin)
+                solution = solve(pattern.boundary, pattern.stations, eps, ribbons, start=start if warm else None,
+                                 solver=kind)
+                seconds[kind, warm].append(time.perf_counter() - begin)
                 if kind == "newton" and solution.minimizer != "newton":
-                    raise SystemExit(f"Newton's method did not converge on {name} at {eps}")
-        cold, newton, slsqp = (statistics.median(seconds[kind]) for kind in seconds)
+                    raise SystemExit(f"Newton's method did not converge on {name} at {eps} ({'warm' if warm else 'cold'})")
+        cold_slsqp, cold, newton, slsqp = (statistics.median(seconds[key]) for key in seconds)
         lines.append(f"| {name} | {eps:.2f} | {width:g} / {boundary:g} | {len(pattern.stations)} | {solution.taut} | "
-                     f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {cold:.3f} | {newton:.4f} | "
-                     f"{slsqp:.3f} | {cold / newton:.0f}x |")
+                     f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {cold_slsqp:.3f} | {cold:.4f} | "
+                     f"{newton:.4f} | {slsqp:.3f} | {cold_slsqp / cold:.0f}x / {cold_slsqp / newton:.0f}x |")
         print(lines[-1], file=sys.stderr)
     paths = [("circle:60", circle, np.linspace(0.05, 0.30, 6), 1.5), (bic, biconcave(*spec), np.linspace(0.2, 1.0, 5), 0.75)]
-    lines += ["", "Strain paths (`force_curve`, each strain from the last solution; median of "
+    lines += ["", "Strain paths (`force_curve`, each strain from the line through the last two solutions; median of "
               f"{runs}, in turn):", "", "| sheet | strains | Newton (s) | SLSQP (s) | speed-up |", "| --- | --- | --- | --- | --- |"]
     for name, outline, strains, width in paths:
         pattern = make_pattern(outline, width, width)

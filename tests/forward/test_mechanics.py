@@ -80,7 +80,7 @@ def test_newton_from_nearby_strains_reaches_the_minimum_slsqp_finds(outline, eps
     # iterations, and SLSQP would take over).
     pattern = make_pattern(precursor_outline(outline), width, width)
     ribbons = Ribbons(PET, width, width)
-    reference = solve(pattern.boundary, pattern.stations, eps, ribbons)
+    reference = solve(pattern.boundary, pattern.stations, eps, ribbons, solver="slsqp")
     assert reference.minimizer == "slsqp"
     for near in (eps - 0.01, eps - 0.05, eps + 0.02):
         start = solve(pattern.boundary, pattern.stations, near, ribbons).phi
@@ -90,6 +90,31 @@ def test_newton_from_nearby_strains_reaches_the_minimum_slsqp_finds(outline, eps
         assert np.abs(found.boundary - reference.boundary).max() < 1e-4
         assert found.predicted.force == pytest.approx(reference.predicted.force, rel=1e-5)
         assert found.taut == reference.taut
+
+
+@pytest.mark.parametrize(("outline", "eps", "width", "unguarded"), [
+    ("circle:60", 0.05, 1.5, "newton"),
+    ("circle:60", 0.3, 1.5, "slsqp"),
+    ("rectangle:60x60", 0.5, 1.5, "slsqp"),
+    ("biconcave:40x48.33:21.04", 1.0, 0.75, "slsqp"),
+])
+def test_newton_from_the_affine_start_reaches_the_minimum_slsqp_finds(outline, eps, width, unguarded, monkeypatch):
+    # Cold, Newton's method finds the minimum SLSQP finds from the same start, itself. Its
+    # steps guarded at the capped joints' bends are what let it: unguarded it crawls on
+    # three of these (measured: 68-174 iterations, past its 60) and SLSQP takes over.
+    import kiri_inverse.forward.mechanics as mechanics
+
+    pattern = make_pattern(precursor_outline(outline), width, width)
+    ribbons = Ribbons(PET, width, width)
+    reference = solve(pattern.boundary, pattern.stations, eps, ribbons, solver="slsqp")
+    found = solve(pattern.boundary, pattern.stations, eps, ribbons)
+    assert found.minimizer == "newton"
+    assert found.energy == pytest.approx(reference.energy, rel=1e-6)
+    assert np.abs(found.boundary - reference.boundary).max() < 1e-4
+    assert found.predicted.force == pytest.approx(reference.predicted.force, rel=1e-5)
+    assert found.taut == reference.taut
+    monkeypatch.delattr(mechanics._Energy, "guards")
+    assert solve(pattern.boundary, pattern.stations, eps, ribbons).minimizer == unguarded
 
 
 def test_boundary_energy_is_the_rods_and_capped_at_the_lateral_torsional_moment():
@@ -389,4 +414,4 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
     assert [row[0] for row in rows] == ["| biconcave:40x48.33:21.04"] + ["| circle:60"] * 6
     ribbons = [int(row[3]) for row in rows[1:]]
     assert ribbons == sorted(ribbons, reverse=True) and ribbons[3] == len(make_pattern(precursor_outline("circle:60"), 1.5, 1.5).stations)
-    assert all(float(row[7]) > 0 and float(row[8]) > 0 for row in rows)  # the solves' seconds, cold and warm
+    assert all(float(row[column]) > 0 for row in rows for column in (7, 8, 9, 10))  # the solves' seconds

@@ -16,7 +16,18 @@ shorter one bent towards steepest descent (a Levenberg term ``lambda I``: four t
 larger after a rejected step, four times smaller after a step that did more than half of
 what the model predicted, twice larger after one that did less than a tenth).
 
-A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``.
+A function with a sharp bend (a kink smoothed over a small range, like a moment that
+rises steeply and then stays at a cap) fools the quadratic model: taken where the
+function is nearly straight, the model does not see the bend, and its step runs past it
+to where the function is steep again, and is rejected, again and again. A problem may
+name, at each ``x``, linear guards ``g + G dx >= 0`` that keep a step on this side of
+such bends: a step that would break one stops at it (the guard joins the working set for
+that step only, and guards whose multipliers come out negative are let go together); the
+next step, taken at the bend, sees its curvature. Guards are no constraints of the
+problem: a step that a guard stopped is never the last.
+
+A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``,
+and optionally ``guards(x) -> (g, G)``.
 """
 
 from __future__ import annotations
@@ -57,6 +68,10 @@ class Problem(Protocol):
         ...
 
 
+def _no_guards(x: Array) -> tuple[Array, Array]:
+    return np.zeros(0), np.zeros((0, len(x)))
+
+
 @dataclass(frozen=True)
 class Solution:
     """Where :func:`minimize` ended: ``x``; the multipliers ``y`` (equalities) and ``z``
@@ -82,15 +97,17 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
     counts).
     """
     x = np.array(start, dtype=float)
+    guards = getattr(problem, "guards", _no_guards)
     point = problem.at(x)
     working = np.flatnonzero(point.inequalities <= feasibility)
     y, z = _multipliers(point, working)
     scale = max(float(np.abs(point.gradient).max(initial=0.0)), 1e-300)
     penalty, levenberg, error = 0.0, 0.0, np.inf
     for iteration in range(iterations):
-        dx, y_new, z_new, working = _step(problem, x, point, y, z, working, levenberg, feasibility, scale)
+        dx, y_new, z_new, working, guarded = _step(problem, x, point, guards(x), y, z, working, levenberg,
+                                                   feasibility, scale)
         error = _error(point, y_new, z_new, scale)
-        if error <= tolerance and _infeasibility(point) <= feasibility:
+        if not guarded and error <= tolerance and _infeasibility(point) <= feasibility:
             return Solution(x, y_new, z_new, True, iteration, error)
         penalty = max(penalty, 1.1 * float(np.abs(np.concatenate([y_new, z_new])).max(initial=0.0)))
         here = point.value + penalty * _infeasibility(point, total=True)
@@ -121,17 +138,27 @@ def _multipliers(point: Point, working: npt.NDArray[np.intp]) -> tuple[Array, Ar
     return nu[: len(point.equalities)], z
 
 
-def _step(problem: Problem, x: Array, point: Point, y: Array, z: Array, working: npt.NDArray[np.intp],
-          levenberg: float, feasibility: float, scale: float):  # noqa: ANN202 - (dx, y, z, working)
+def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array], y: Array, z: Array,
+          working: npt.NDArray[np.intp], levenberg: float, feasibility: float, scale: float):  # noqa: ANN202
     """The step of the quadratic model on the working set, and the model's multipliers;
-    the working set as the step left it."""
+    the working set as the step left it, and whether a guard stopped the step:
+    ``(dx, y, z, working, guarded)``.
+
+    The guards ``g + G dx >= 0`` are taken as inequalities after the problem's own (index
+    ``m`` on): they join the working set where the step would break them and leave it
+    together when any of their multipliers is negative (one let go does not join it again in this step); they do not stay in it."""
     hessian = problem.hessian(x, point, y, z)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
-    m_eq = len(point.equalities)
+    m_eq, m = len(point.equalities), len(point.inequalities)
+    values = np.concatenate([point.inequalities, guards[0]])
+    jacobian = np.vstack([point.inequality_jacobian, guards[1]])
     delta = 0.0
-    for _ in range(2 * len(point.inequalities) + 2):
-        a = np.vstack([point.equality_jacobian, point.inequality_jacobian[working]])
-        c = np.concatenate([point.equalities, point.inequalities[working]])
+    released = np.zeros(len(values), dtype=bool)  # guards let go in this step
+    limit = 2 * len(values) + 2
+    for attempt in range(limit):
+        last = attempt == limit - 1  # no more changes of the working set: its step stands
+        a = np.vstack([point.equality_jacobian, jacobian[working]])
+        c = np.concatenate([point.equalities, values[working]])
         rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
         matrix = hessian + rho * a.T @ a
         gradient = point.gradient + rho * a.T @ c
@@ -143,21 +170,29 @@ def _step(problem: Problem, x: Array, point: Point, y: Array, z: Array, working:
                 delta = max(1e-10 * size, 10.0 * delta)
         inverse_g = cho_solve(factor, gradient, check_finite=False)
         inverse_a = cho_solve(factor, a.T, check_finite=False)
-        nu = np.linalg.lstsq(a @ inverse_a, a @ inverse_g - c, rcond=1e-12)[0]
+        schur, right = a @ inverse_a, a @ inverse_g - c
+        try:
+            nu = np.linalg.solve(schur, right)
+        except LinAlgError:  # dependent constraints in the working set
+            nu = np.linalg.lstsq(schur, right, rcond=1e-12)[0]
         dx = inverse_a @ nu - inverse_g
         held = nu[m_eq:]
-        if len(held) and held.min() < -1e-12 * scale:  # let go of the inequality pulling the wrong way
-            working = np.delete(working, np.argmin(held))
+        pulling = held < -1e-12 * scale
+        if pulling.any() and not last:  # let go of the guards pulling the wrong way, or of one inequality
+            wrong_guards = pulling & (working >= m)
+            released[working[wrong_guards]] = True
+            working = working[~wrong_guards] if wrong_guards.any() else np.delete(working, np.argmin(held))
             continue
-        outside = np.setdiff1d(np.arange(len(point.inequalities)), working)
-        broken = outside[point.inequalities[outside] + point.inequality_jacobian[outside] @ dx < -feasibility]
-        if len(broken):
+        outside = np.setdiff1d(np.flatnonzero(~released), working)
+        broken = outside[values[outside] + jacobian[outside] @ dx < -feasibility]
+        if len(broken) and not last:
             working = np.union1d(working, broken)
             continue
         break
-    z_new = np.zeros(len(point.inequalities))
-    z_new[working] = nu[m_eq:]
-    return dx, nu[:m_eq], z_new, working
+    z_new = np.zeros(m)
+    own = working < m
+    z_new[working[own]] = nu[m_eq:][own]
+    return dx, nu[:m_eq], z_new, working[own], bool((~own).any())
 
 
 def _error(point: Point, y: Array, z: Array, scale: float) -> float:

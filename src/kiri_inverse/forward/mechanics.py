@@ -26,8 +26,10 @@ Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stif
   than its chord allows (``c <= L``, a taut ribbon is flat).
 
 The two ends are pulled apart to ``(1 + eps)`` times the precursor's length; the
-energy is minimized (SLSQP, analytic gradients) under that, the ends staying on the
-axis and ``c <= L``. The reaction force is the derivative of the minimum energy with
+energy is minimized under that, the ends staying on the axis and ``c <= L``: by Newton's
+method with the exact Hessian and an active set (:mod:`kiri_inverse.core.sqp`), its steps
+guarded at the capped joints' bends (:meth:`_Energy.guards`), and SLSQP (analytic
+gradients) where Newton's method does not converge. The reaction force is the derivative of the minimum energy with
 respect to the ends' separation: the stretch constraint's Lagrange multiplier, found by
 least squares from the energy's gradient and those of the constraints that hold at the
 solution (it matches central differences of the energy to 1e-4). The ribbons then take
@@ -64,8 +66,14 @@ Array = npt.NDArray[np.float64]
 TAUT_K = 1e-3
 #: The minimizers :func:`solve` takes (the first is the default).
 SOLVERS = ("newton", "slsqp")
-#: Newton's iterations from a given start before SLSQP takes over.
-NEWTON_ITERATIONS = 30
+#: Newton's iterations before SLSQP takes over (from the affine start the paper-like
+#: biconcave sheet takes 21-51, the circle and the square 8-21).
+NEWTON_ITERATIONS = 60
+#: A capped joint whose moment's argument ``EI turn / (step M_c)`` is beyond this either
+#: way (its moment within 24 % of the cap) is past its bend; a Newton step takes it back
+#: no nearer its bend than :data:`BACK_TO` (see :meth:`_Energy.guards`).
+BEND = 1.0
+BACK_TO = 0.2
 
 
 def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
@@ -307,6 +315,25 @@ class _Energy:
         return sqp.Point(energy, gradient, self.stretch(phi, nodes), self.stretch_jacobian(phi),
                          self.slack(phi, nodes), self.slack_jacobian(phi))
 
+    def guards(self, phi: Array) -> tuple[Array, Array]:
+        """Newton's step keeps each capped joint past its bend (the moment's argument
+        ``EI turn / (step M_c)`` beyond :data:`BEND` either way, the moment near its cap and
+        the energy nearly straight) from turning back beyond :data:`BACK_TO` on its side:
+        the quadratic model sees no bend there, and a step past it finds the joint stiff
+        (:mod:`kiri_inverse.core.sqp`'s guards)."""
+        chain, n = self.chain, len(phi)
+        # Each joint's turn is a difference of directions (the ends: twice the end segment's).
+        rows = np.zeros((n + 1, n))
+        rows[0, 0] = rows[-1, -1] = 2.0
+        inner = np.arange(1, n)
+        rows[inner, inner - 1], rows[inner, inner] = -1.0, 1.0
+        turn = rows @ (phi - chain.phi0)
+        per_turn = self.boundary_stiffness / (chain.joints * self.lateral / chain.unbraced)  # 0 where uncapped
+        argument = per_turn * turn
+        past = np.abs(argument) > BEND
+        side = np.sign(argument[past])
+        return side * argument[past] - BACK_TO, (side * per_turn[past])[:, None] * rows[past]
+
     def hessian(self, phi: Array, point: sqp.Point, y: Array, z: Array) -> Array:
         # The constraints are sums of the segments' steps cos phi or steps sin phi: their
         # second derivatives are diagonal.
@@ -374,11 +401,12 @@ def solve(
     chain's directions to start from (a solution at a nearby strain, :attr:`Mechanics.phi`),
     by default the affine model's boundary.
 
-    The minimizer: from the affine start, SLSQP. From a given start, with ``solver``
-    ``"newton"`` (the default), Newton's method (:func:`_newton`: a few iterations from a
-    start near the solution); where it does not converge, SLSQP takes over as with
+    The minimizer: with ``solver`` ``"newton"`` (the default), Newton's method
+    (:func:`_newton`) from the start (a few iterations from a start near the solution, some
+    tens from the affine one); where it does not converge, SLSQP takes over as with
     ``"slsqp"``: from the start, and where that does not converge, turns a joint by more
-    than pi or crosses itself, again from the affine start. ``iterations`` bounds SLSQP's;
+    than pi or crosses itself, again from the affine start (from the affine start: SLSQP
+    from there). ``iterations`` bounds SLSQP's;
     a solution that meets the constraints (to 1e-6 mm) when they run out is kept.
 
     Raises
@@ -437,7 +465,7 @@ def solve(
     def violation(phi: Array) -> float:
         return float(max(np.abs(problem.stretch(phi)).max(), max(0.0, -problem.slack(phi).min())))
 
-    phi = _newton(chain, stiffness, target, start) if solver == "newton" and start is not None else None
+    phi = _newton(chain, stiffness, target, affine_start if start is None else start) if solver == "newton" else None
     minimizer = "slsqp" if phi is None else "newton"
     if phi is None:
         result = run(affine_start if start is None else start)
