@@ -2,7 +2,7 @@
 and the mechanics model's solve.
 
     python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--mechanics-runs 3]
-                             [--fe-runs 2] [--out outputs/benchmark.md]
+                             [--tuned-runs 1] [--fe-runs 2] [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -22,8 +22,11 @@ its default 160 chain segments; median of ``--mechanics-runs``) on the paper's 6
 circle at strain 0.30 and the paper-like biconcave sheet at 1.0 (0.75 mm ribbons and
 boundary), and on the circle at 0.30 with ribbons 0.5 to 3 mm wide (the boundary ribbon
 1.5 mm): how the solve's time grows with the number of ribbons. Each from the affine
-start (SLSQP) and from the solution at the strain 0.01 lower (Newton's method, and SLSQP
-from the same start), in turn; then two strain paths (``force_curve``) by either.
+start and from the solution at the strain 0.01 lower, by Newton's method and by SLSQP,
+in turn; then two strain paths (``force_curve``) by either.
+
+Then the tuned design's search on the shipped vase and droplet, its mechanics solves by
+Newton's method and by SLSQP (as before Newton's method), in turn ``--tuned-runs`` times.
 
 Last, the check of a shipped design under the fe model beside the mechanics model: the
 shipped vase's Eq. 4 design at its eps_re, the two models' predictions
@@ -103,6 +106,9 @@ def main() -> None:
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
     parser.add_argument("--mechanics-runs", type=int, default=3,
                         help="times each mechanics solve is run (median; 0 skips them; default 3)")
+    parser.add_argument("--tuned-runs", type=int, default=1,
+                        help="times the tuning of the vase and the droplet is run by each solver in turn (0 skips; "
+                             "default 1)")
     parser.add_argument("--fe-runs", type=int, default=2,
                         help="times the fe and the mechanics checks of the vase are run in turn (0 skips; default 2)")
     parser.add_argument("--naive-runs", type=int, default=3,
@@ -187,6 +193,8 @@ def main() -> None:
             )
     if args.mechanics_runs > 0:
         lines += ["", *mechanics_lines(args.mechanics_runs)]
+    if args.tuned_runs > 0:
+        lines += ["", *tuned_lines(args.tuned_runs)]
     if args.fe_runs > 0:
         lines += ["", *fe_lines(args.fe_runs)]
     text = "\n".join(lines) + "\n"
@@ -254,6 +262,48 @@ def mechanics_lines(runs: int) -> list[str]:
         newton, slsqp = (statistics.median(seconds[kind]) for kind in seconds)
         lines.append(f"| {name} | {strains[0]:g} to {strains[-1]:g} ({len(strains)}) | {newton:.3f} | {slsqp:.3f} | "
                      f"{slsqp / newton:.0f}x |")
+        print(lines[-1], file=sys.stderr)
+    return lines
+
+
+def tuned_lines(runs: int) -> list[str]:
+    """The tuned design's search (:func:`kiri_inverse.inverse.tuned.map_tuned`, the default
+    1.5 mm ribbons and boundary, the default shortest cut) on the shipped vase and droplet (Markdown lines): its mechanics
+    solves by Newton's method (each from the nearest precursor's solution) and by SLSQP
+    (each from the affine start, as before Newton's method), in turn ``runs`` times; the
+    median seconds and the tuned distances, which must agree."""
+    import inspect
+
+    from kiri_inverse import design
+    from kiri_inverse.defaults import SOLVERS
+    from kiri_inverse.fabrication.ribbons import Ribbons
+    from kiri_inverse.fabrication.rules import Rules
+    from kiri_inverse.inverse.isometric import measure_stations
+    from kiri_inverse.inverse.tuned import map_tuned
+
+    lines = [
+        f"The tuned design's search (120 evaluations, the stations measured once), its mechanics solves by "
+        f"Newton's method (from the nearest precursor's solution) and by SLSQP (from the affine start), in turn "
+        f"{runs} times:",
+        "",
+        "| target | Newton (s) | SLSQP (s) | speed-up | tuned distance, Newton / SLSQP |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for name in ("vase", "droplet"):
+        made = design(ROOT / "targets" / f"{name}.stl", check=False)
+        stations = measure_stations(made.target)
+        widths = inspect.signature(design).parameters
+        ribbons = Ribbons(made.material, widths["ribbon_width"].default, widths["boundary_width"].default)
+        seconds: dict[str, list[float]] = {solver: [] for solver in SOLVERS}
+        found = {}
+        for _ in range(runs):
+            for solver in SOLVERS:
+                begin = time.perf_counter()
+                found[solver] = map_tuned(made.target, ribbons, Rules().min_cut, stations=stations, solver=solver)
+                seconds[solver].append(time.perf_counter() - begin)
+        newton, slsqp = (statistics.median(seconds[solver]) for solver in SOLVERS)
+        lines.append(f"| {name} | {newton:.2f} | {slsqp:.2f} | {slsqp / newton:.1f}x | "
+                     f"{100 * found['newton'].distance:.4f} % / {100 * found['slsqp'].distance:.4f} % |")
         print(lines[-1], file=sys.stderr)
     return lines
 

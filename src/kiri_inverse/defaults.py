@@ -38,6 +38,7 @@ __all__ = [
     "RIBBON_WIDTH",
     "ROUNDNESS",
     "SMALL_TARGET",
+    "SOLVERS",
     "SWEEP_HEIGHT",
     "SWEEP_KBO",
     "SWEEP_STRAINS",
@@ -126,6 +127,9 @@ TUNE_SEGMENTS = 80
 TUNE_ITERATIONS = 200
 #: The forward models a tuned design can be tuned under (the first is the default).
 TUNE_MODELS = ("mechanics", "fe")
+#: The mechanics model's minimizers (:func:`kiri_inverse.forward.mechanics.solve`; the first
+#: is the default).
+SOLVERS = ("newton", "slsqp")
 TUNE_STEP = 0.15
 TUNE_SAMPLES = 3000
 TUNE_SEED = 7

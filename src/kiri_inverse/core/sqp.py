@@ -7,13 +7,15 @@ set of the inequalities (those taken as equalities), with the exact Hessian of t
 Lagrangian ``W = f'' - sum y_i c_i'' - sum z_j g_j''``: an SQP method with an active set,
 for starts near a solution (a warm start), where it converges quadratically. The
 working set starts as the inequalities that hold with equality at the start; a step
-that would break an inequality outside it adds that one, and one whose multiplier
-comes out negative is let go. The model is convexified on the constraints' tangent
+that would break inequalities outside it adds those, and those whose multipliers come
+out negative are let go, together, not to join again in that step (one at a time, the
+inner loop took 10 factorizations a step on the mechanics chain). The model is convexified on the constraints' tangent
 space (``W + rho A'A``, which does not change the step, plus ``delta I`` until its
 Cholesky factorization exists), and a step that does not lower the l1 merit function
 ``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of what the model predicts is replaced by a
-shorter one bent towards steepest descent (a Levenberg term ``lambda I``: four times
-larger after a rejected step, four times smaller after a step that did more than half of
+shorter one bent towards steepest descent (a Levenberg term ``lambda I``, relative to the
+Hessian's largest entry: at least 1e-4 and ten times larger after a rejected step, four
+times smaller after a step that did more than half of
 what the model predicted, twice larger after one that did less than a tenth).
 
 A function with a sharp bend (a kink smoothed over a small range, like a moment that
@@ -22,7 +24,7 @@ function is nearly straight, the model does not see the bend, and its step runs 
 to where the function is steep again, and is rejected, again and again. A problem may
 name, at each ``x``, linear guards ``g + G dx >= 0`` that keep a step on this side of
 such bends: a step that would break one stops at it (the guard joins the working set for
-that step only, and guards whose multipliers come out negative are let go together); the
+that step only, let go like an inequality); the
 next step, taken at the bend, sees its curvature. Guards are no constraints of the
 problem: a step that a guard stopped is never the last.
 
@@ -117,7 +119,7 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
         trial = problem.at(x + dx)
         fall = here - (trial.value + penalty * _infeasibility(trial, total=True))
         if not (np.isfinite(fall) and fall >= 1e-4 * max(predicted, 0.0) - 1e-13 * abs(here)):
-            levenberg = max(4.0 * levenberg, 1e-8)
+            levenberg = max(10.0 * levenberg, 1e-4)
             continue
         ratio = fall / predicted if predicted > 0.0 else 1.0
         if ratio > 0.5:
@@ -145,15 +147,15 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     ``(dx, y, z, working, guarded)``.
 
     The guards ``g + G dx >= 0`` are taken as inequalities after the problem's own (index
-    ``m`` on): they join the working set where the step would break them and leave it
-    together when any of their multipliers is negative (one let go does not join it again in this step); they do not stay in it."""
+    ``m`` on), for this step only. Those that the step would break join the working set;
+    those whose multipliers are negative leave it, and do not join it again in this step."""
     hessian = problem.hessian(x, point, y, z)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
     m_eq, m = len(point.equalities), len(point.inequalities)
     values = np.concatenate([point.inequalities, guards[0]])
     jacobian = np.vstack([point.inequality_jacobian, guards[1]])
     delta = 0.0
-    released = np.zeros(len(values), dtype=bool)  # guards let go in this step
+    released = np.zeros(len(values), dtype=bool)  # let go in this step
     limit = 2 * len(values) + 2
     for attempt in range(limit):
         last = attempt == limit - 1  # no more changes of the working set: its step stands
@@ -178,10 +180,9 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
         dx = inverse_a @ nu - inverse_g
         held = nu[m_eq:]
         pulling = held < -1e-12 * scale
-        if pulling.any() and not last:  # let go of the guards pulling the wrong way, or of one inequality
-            wrong_guards = pulling & (working >= m)
-            released[working[wrong_guards]] = True
-            working = working[~wrong_guards] if wrong_guards.any() else np.delete(working, np.argmin(held))
+        if pulling.any() and not last:  # let go of those pulling the wrong way
+            released[working[pulling]] = True
+            working = working[~pulling]
             continue
         outside = np.setdiff1d(np.flatnonzero(~released), working)
         broken = outside[values[outside] + jacobian[outside] @ dx < -feasibility]

@@ -50,6 +50,7 @@ from scipy.optimize import minimize
 from ..core.elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
 from ..core.geometry import perimeter_preserving_scale, upper_half, widths
 from ..core import sqp
+from ..defaults import SOLVERS
 from ..core.numeric import bisect, one_blas_thread
 from ..errors import InfeasibleError
 from ..fabrication.material import Material
@@ -64,8 +65,6 @@ Array = npt.NDArray[np.float64]
 
 #: A ribbon whose k is below this counts as taut (flat): its chord is within 5e-7 of its length.
 TAUT_K = 1e-3
-#: The minimizers :func:`solve` takes (the first is the default).
-SOLVERS = ("newton", "slsqp")
 #: Newton's iterations before SLSQP takes over (from the affine start the paper-like
 #: biconcave sheet takes 21-51, the circle and the square 8-21).
 NEWTON_ITERATIONS = 60

@@ -312,7 +312,7 @@ def design(
         (:mod:`kiri_inverse.inverse.eq4`), every station's geodesic
         (:mod:`kiri_inverse.inverse.isometric`), or those ribbons' lengths tuned so that
         the mechanics model's shape comes nearest the target
-        (:mod:`kiri_inverse.inverse.tuned`; about a minute on the shipped targets, and twice that
+        (:mod:`kiri_inverse.inverse.tuned`; about half a minute on the shipped targets, and twice that
         with ``sheet_length``).
     model : {"affine", "mechanics", "fe"}, optional
         The forward model of the check (:mod:`kiri_inverse.forward.models`); default for

@@ -15,10 +15,12 @@ points evenly across the target. The ``a_j`` start at 0 (the isometric precursor
 are found by Nelder-Mead so that the mechanics model's shape, at the precursor's own
 strain, comes nearest the target: the RMS of the distances both ways (from the target to
 the shape and back), over ``TUNE_SAMPLES`` points on each, the model solved with
-``segments`` chain segments and at most ``TUNE_ITERATIONS`` SLSQP iterations (some
-tuned sheets never meet SLSQP's ``ftol`` yet are converged: their distance is the same
-to 4 digits after 150, 300 and 1000 iterations, measured on the droplet). Each
-evaluation is one solve of the model (0.15-0.6 s on the shipped targets).
+``segments`` chain segments, each from the solution of the nearest precursor solved
+before (by Newton's method, about 7 iterations; where it does not
+converge, by SLSQP with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never
+meet SLSQP's ``ftol`` yet are converged, their distance the same to 4 digits after 150,
+300 and 1000 iterations, measured on the droplet). Each evaluation is one solve of the
+model and the distances (0.1-0.2 s on the shipped targets).
 
 Tuned under the fe model instead (``model="fe"``,
 :func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
@@ -37,6 +39,7 @@ import numpy.typing as npt
 
 from ..core.geometry import sample_surface
 from ..defaults import (
+    SOLVERS,
     TUNE_BUMPS,
     TUNE_EVALUATIONS,
     TUNE_ITERATIONS,
@@ -49,6 +52,7 @@ from ..defaults import (
 from ..errors import InfeasibleError
 from ..fabrication.pattern import make_pattern
 from ..fabrication.ribbons import Ribbons
+from ..forward.affine import Predicted
 from ..forward.distance import Surface
 from ..mesh.orient import Target
 from .eq4 import Precursor
@@ -128,16 +132,29 @@ def tuned_distance(
     InfeasibleError
         No shape: the model does not converge.
     """
-    pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
     if model == "mechanics":
-        from ..forward.mechanics import solve  # with scipy.optimize: imported where it is used
-
-        shape = solve(pattern.boundary, pattern.stations, precursor.eps_re, ribbons, segments=segments,
-                      iterations=TUNE_ITERATIONS).predicted
+        shape = _solved(precursor, ribbons, min_cut, segments).predicted
     else:
         from ..forward.models import predict
 
+        pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
         shape = predict(pattern, precursor.eps_re, model, ribbons.material)
+    return _distance(shape, target, target_points, length)
+
+
+def _solved(precursor: Precursor, ribbons: Ribbons, min_cut: float, segments: int,
+            start: Array | None = None, solver: str = SOLVERS[0]):  # noqa: ANN202 - forward.mechanics.Mechanics
+    """The mechanics model of ``precursor``'s sheet at its own strain, from the chain's
+    directions ``start`` (another precursor's solution) or the affine start."""
+    from ..forward.mechanics import solve  # with scipy.optimize: imported where it is used
+
+    pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
+    return solve(pattern.boundary, pattern.stations, precursor.eps_re, ribbons, segments=segments, start=start,
+                 iterations=TUNE_ITERATIONS, solver=solver)
+
+
+def _distance(shape: Predicted, target: Surface, target_points: Array, length: float) -> float:
+    """:func:`tuned_distance` of a ``shape``."""
     on_shape = Surface(shape.vertices, shape.faces, len(target_points), TUNE_SEED)
     both = np.concatenate([target.distance(on_shape.samples), on_shape.distance(target_points)])
     return float(np.sqrt(np.mean(both**2)) / length)
@@ -156,6 +173,7 @@ def map_tuned(
     progress: Callable[[int, int], None] | None = None,
     model: str = TUNE_MODELS[0],
     start: Array | None = None,
+    solver: str = SOLVERS[0],
 ) -> Tuned:
     """The isometric precursor of ``target`` with its ribbons' lengths tuned so that the
     ``model``'s shape comes nearest the target (see the module's text): ``mechanics``, or
@@ -169,7 +187,10 @@ def map_tuned(
 
     ``surface`` is the target made ready for distances (:class:`kiri_inverse.forward.distance.Surface`;
     made here if not given); ``stations`` its measured geodesics (measured here if not
-    given). ``ribbons`` and ``min_cut`` are those of the sheet to be cut. With
+    given). ``ribbons`` and ``min_cut`` are those of the sheet to be cut. Under the
+    mechanics model ``solver`` is its minimizer (:data:`kiri_inverse.defaults.SOLVERS`):
+    Newton's method from the nearest precursor's solution, or SLSQP from the affine start
+    (the tuning as it was before Newton's method, for comparisons). With
     ``time_limit`` (seconds) the search stops at the first solve past it and keeps the best
     precursor found (``stopped_early``); ``progress(done, most)`` is told of each solve.
 
@@ -196,6 +217,7 @@ def map_tuned(
 
     solved: dict[bytes, float] = {}  # Nelder-Mead asks for its start again: each point is solved once
     best: list[tuple[float, Array]] = []  # the nearest so far, and where
+    chains: list[tuple[Array, Array]] = []  # the mechanics model's solutions: weights, chain directions
     deadline = None if time_limit is None else time.monotonic() + time_limit
 
     def distance(a: Array) -> float:
@@ -204,8 +226,15 @@ def map_tuned(
             if deadline is not None and solved and time.monotonic() > deadline:
                 raise _OutOfTime
             try:
-                solved[key] = tuned_distance(precursor(a), surface, points, target.length, ribbons, min_cut,
-                                             segments, model)
+                if model == TUNE_MODELS[0]:  # from the solution of the nearest precursor solved so far
+                    warm = chains and solver == SOLVERS[0]
+                    near = min(chains, key=lambda b: float(np.abs(b[0] - a).max()))[1] if warm else None
+                    solution = _solved(precursor(a), ribbons, min_cut, segments, near, solver)
+                    chains.append((np.array(a, dtype=float), solution.phi))
+                    solved[key] = _distance(solution.predicted, surface, points, target.length)
+                else:
+                    solved[key] = tuned_distance(precursor(a), surface, points, target.length, ribbons, min_cut,
+                                                 segments, model)
             except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
                 solved[key] = np.inf
             if not best or solved[key] < best[0][0]:
