@@ -243,7 +243,8 @@ def mechanics_lines(runs: int) -> list[str]:
                 seconds[kind, warm].append(time.perf_counter() - begin)
                 if kind == "newton" and solution.minimizer != "newton":
                     raise SystemExit(f"Newton's method did not converge on {name} at {eps} ({'warm' if warm else 'cold'})")
-        cold_slsqp, cold, newton, slsqp = (statistics.median(seconds[key]) for key in seconds)
+        cold_slsqp, cold, slsqp, newton = (statistics.median(seconds[key]) for key in
+                                           (("slsqp", False), ("newton", False), ("slsqp", True), ("newton", True)))
         lines.append(f"| {name} | {eps:.2f} | {width:g} / {boundary:g} | {len(pattern.stations)} | {solution.taut} | "
                      f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {cold_slsqp:.3f} | {cold:.4f} | "
                      f"{newton:.4f} | {slsqp:.3f} | {cold_slsqp / cold:.0f}x / {cold_slsqp / newton:.0f}x |")

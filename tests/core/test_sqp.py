@@ -56,3 +56,76 @@ def test_an_equality_and_an_inequality_together():
 def test_a_start_it_cannot_solve_from_within_its_iterations_is_reported():
     found = sqp.minimize(_Disc([2.0, 1.0]), np.array([0.0, 0.0]) + 1e-3, iterations=1)
     assert not found.success and found.iterations == 1
+
+
+class _CappedChain:
+    """Joints turned by ``D x`` (``x_i - x_{i-1}``), each with a moment ``tanh(k turn)`` that
+    rises steeply near 0 and is held at 1 past it (the mechanics model's capped joints,
+    ``k`` large), soft springs ``|x|^2 / 2`` and a pull ``beta = D' tanh(k D x*) + x*``,
+    whose minimum is ``x*`` (the energy is convex). Guards, when asked for, keep a step from
+    taking a joint's ``k turn`` back past 0.2 on its side once it is beyond 1."""
+
+    def __init__(self, k, minimum, guarded):
+        self.turns = np.eye(len(minimum)) - np.eye(len(minimum), k=-1)
+        self.k, self.beta = k, self.turns.T @ np.tanh(k * self.turns @ minimum) + minimum
+        if guarded:
+            self.guards = self._guards
+
+    def at(self, x):
+        kt, n = self.k * self.turns @ x, len(x)
+        value = np.sum(np.logaddexp(kt, -kt) - np.log(2.0)) / self.k + 0.5 * x @ x - self.beta @ x
+        return sqp.Point(float(value), self.turns.T @ np.tanh(kt) + x - self.beta, np.zeros(0), np.zeros((0, n)),
+                         np.zeros(0), np.zeros((0, n)))
+
+    def hessian(self, x, point, y, z):
+        kt = np.clip(self.k * self.turns @ x, -300.0, 300.0)
+        return self.turns.T @ (self.k / np.cosh(kt)[:, None] ** 2 * self.turns) + np.eye(len(x))
+
+    def _guards(self, x):
+        kt = self.k * self.turns @ x
+        past = np.abs(kt) > 1.0
+        side = np.sign(kt[past])
+        return side * kt[past] - 0.2, (side * self.k)[:, None] * self.turns[past]
+
+
+def test_guards_let_newton_past_sharp_bends_to_the_minimum():
+    # Ten joints, half turned on the steep part of their moment at the minimum (k turn =
+    # 0.3), half held (turn 0.5, k turn = 500). From near the flat chain the model misses
+    # the bends: unguarded, its steps run past them, are rejected and shrink (46 iterations,
+    # measured); guarded, a step stops at a bend and the next sees its curvature (8). A
+    # guard missing or ignored fails the iteration bound; the minimum is the closed form.
+    k = 1000.0
+    turns = np.array([1, -1, -1, 1, 1, -1, 1, -1, 1, 1]) * np.array([0.3 / k, 0.5] * 5)
+    minimum = np.cumsum(turns)
+    start = np.full(10, 0.01)
+    guarded = sqp.minimize(_CappedChain(k, minimum, True), start, iterations=12)
+    assert guarded.success
+    np.testing.assert_allclose(guarded.x, minimum, atol=1e-12)
+    assert not sqp.minimize(_CappedChain(k, minimum, False), start, iterations=12).success
+    assert sqp.minimize(_CappedChain(k, minimum, False), start, iterations=200).success  # it gets there, slowly
+
+
+class _Maratos:
+    """``2 (|x|^2 - 1) - x0`` on the unit circle ``|x|^2 = 1`` (Powell's example of the
+    Maratos effect): the minimum is (1, 0), with multiplier 3/2."""
+
+    def at(self, x):
+        return sqp.Point(float(2.0 * (x @ x - 1.0) - x[0]), 4.0 * x - np.array([1.0, 0.0]), np.array([x @ x - 1.0]),
+                         2.0 * x[None, :], np.zeros(0), np.zeros((0, 2)))
+
+    def hessian(self, x, point, y, z):
+        return (4.0 - 2.0 * y[0]) * np.eye(2)
+
+
+def test_a_second_order_correction_takes_the_newton_step_the_merit_rejects(monkeypatch):
+    # On the circle near the minimum the full Newton step leaves the circle by its
+    # curvature and the l1 merit rejects it although it halves the distance to the
+    # minimum; corrected back onto the circle it is taken, and Newton converges
+    # quadratically. Without the correction (the mutant) the steps are damped.
+    start = np.array([np.cos(0.3), np.sin(0.3)])
+    found = sqp.minimize(_Maratos(), start, iterations=8)
+    assert found.success
+    np.testing.assert_allclose(found.x, [1.0, 0.0], atol=1e-10)
+    assert found.y[0] == pytest.approx(1.5, rel=1e-9)
+    monkeypatch.setattr(sqp, "_corrected", lambda problem, x, dx, point, trial, fall, *rest: (dx, trial, fall))
+    assert not sqp.minimize(_Maratos(), start, iterations=8).success
