@@ -66,7 +66,7 @@ Array = npt.NDArray[np.float64]
 #: A ribbon whose k is below this counts as taut (flat): its chord is within 5e-7 of its length.
 TAUT_K = 1e-3
 #: Newton's iterations before SLSQP takes over (from the affine start the paper-like
-#: biconcave sheet takes 21-51, the circle and the square 8-21).
+#: biconcave sheet takes 10-17, the circle and the square 8-13).
 NEWTON_ITERATIONS = 60
 #: A capped joint whose moment's argument ``EI turn / (step M_c)`` is beyond this either
 #: way (its moment within 24 % of the cap) is past its bend; a Newton step takes it back
