@@ -254,17 +254,26 @@ def mechanics_lines(runs: int) -> list[str]:
               f"{runs}, in turn):", "", "| sheet | strains | Newton (s) | SLSQP (s) | speed-up |", "| --- | --- | --- | --- | --- |"]
     for name, outline, strains, width in paths:
         pattern = make_pattern(outline, width, width)
-        seconds = {"newton": [], "slsqp": []}
-        for _ in range(runs):
-            for kind in seconds:
-                begin = time.perf_counter()
-                force_curve(pattern.boundary, pattern.stations, strains, Ribbons(stock, width, width), segments, solver=kind)
-                seconds[kind].append(time.perf_counter() - begin)
-        newton, slsqp = (statistics.median(seconds[kind]) for kind in seconds)
+        seconds, _ = in_turn(runs, ("newton", "slsqp"), lambda kind: force_curve(  # noqa: B023 - called at once
+            pattern.boundary, pattern.stations, strains, Ribbons(stock, width, width), segments, solver=kind))
+        newton, slsqp = seconds["newton"], seconds["slsqp"]
         lines.append(f"| {name} | {strains[0]:g} to {strains[-1]:g} ({len(strains)}) | {newton:.3f} | {slsqp:.3f} | "
                      f"{slsqp / newton:.0f}x |")
         print(lines[-1], file=sys.stderr)
     return lines
+
+
+def in_turn(runs: int, kinds, call):  # noqa: ANN001, ANN201 - ({kind: median seconds}, {kind: last result})
+    """``call(kind)`` for each of ``kinds`` in turn, ``runs`` times (so that all see the
+    machine alike): each kind's median seconds and its last result."""
+    seconds: dict[str, list[float]] = {kind: [] for kind in kinds}
+    last = {}
+    for _ in range(runs):
+        for kind in kinds:
+            begin = time.perf_counter()
+            last[kind] = call(kind)
+            seconds[kind].append(time.perf_counter() - begin)
+    return {kind: statistics.median(values) for kind, values in seconds.items()}, last
 
 
 def tuned_lines(runs: int) -> list[str]:
@@ -295,14 +304,9 @@ def tuned_lines(runs: int) -> list[str]:
         stations = measure_stations(made.target)
         widths = inspect.signature(design).parameters
         ribbons = Ribbons(made.material, widths["ribbon_width"].default, widths["boundary_width"].default)
-        seconds: dict[str, list[float]] = {solver: [] for solver in SOLVERS}
-        found = {}
-        for _ in range(runs):
-            for solver in SOLVERS:
-                begin = time.perf_counter()
-                found[solver] = map_tuned(made.target, ribbons, Rules().min_cut, stations=stations, solver=solver)
-                seconds[solver].append(time.perf_counter() - begin)
-        newton, slsqp = (statistics.median(seconds[solver]) for solver in SOLVERS)
+        seconds, found = in_turn(runs, SOLVERS, lambda solver: map_tuned(  # noqa: B023 - called at once
+            made.target, ribbons, Rules().min_cut, stations=stations, solver=solver))  # noqa: B023
+        newton, slsqp = seconds["newton"], seconds["slsqp"]
         lines.append(f"| {name} | {newton:.2f} | {slsqp:.2f} | {slsqp / newton:.1f}x | "
                      f"{100 * found['newton'].distance:.4f} % / {100 * found['slsqp'].distance:.4f} % |")
         print(lines[-1], file=sys.stderr)
