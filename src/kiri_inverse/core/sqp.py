@@ -4,22 +4,22 @@
 
 Each step solves the equality-constrained quadratic model of the problem on a working
 set of the inequalities (those taken as equalities), with the exact Hessian of the
-Lagrangian ``W = f'' - sum y_i c_i'' - sum z_j g_j''``: an SQP method with an active set,
-for starts near a solution (a warm start), where it converges quadratically. The
-working set starts as the inequalities that hold with equality at the start; a step
-that would break inequalities outside it adds those, and those whose multipliers come
-out negative are let go, together, not to join again in that step (one at a time, the
-inner loop took 10 factorizations a step on the mechanics chain). The model is convexified on the constraints' tangent
-space (``W + rho A'A``, which does not change the step, plus ``delta I`` until its
-Cholesky factorization exists), and a step that does not lower the l1 merit function
-``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of what the model predicts is replaced by a
-shorter one bent towards steepest descent (a Levenberg term ``lambda I``, relative to the
-Hessian's largest entry: at least 1e-4 and ten times larger after a rejected step, four
-times smaller after a step that did more than half of
-what the model predicted, twice larger after one that did less than a tenth), after a
-second-order correction of the rejected step has been tried (moved back onto the
-constraints as they are at its end: near a solution the merit function may reject a full
-Newton step for its second-order infeasibility alone).
+Lagrangian ``W = f'' - sum y_i c_i'' - sum z_j g_j''``: an SQP method with an active
+set, for starts near a solution (a warm start), where it converges quadratically. The
+working set starts as the inequalities that hold with equality at the start; a step that
+would break inequalities outside it adds those, and those whose multipliers come out
+negative are let go, together, not to join again in that step (one at a time, the inner
+loop took three times as many factorizations on the mechanics chain). The model is
+convexified on the constraints' tangent space (``W + rho A'A``, which does not change
+the step, plus ``delta I`` until its Cholesky factorization exists), and a step that
+does not lower the l1 merit function ``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of
+what the model predicts is replaced by a shorter one bent towards steepest descent (a
+Levenberg term ``lambda I``, relative to the Hessian's largest entry: at least 1e-4 and
+ten times larger after a rejected step, four times smaller after a step that did more
+than half of what the model predicted, twice larger after one that did less than a
+tenth), after a second-order correction of the rejected step has been tried (moved back
+onto the constraints as they are at its end: near a solution the merit function may
+reject a full Newton step for its second-order infeasibility alone).
 
 A function with a sharp bend (a kink smoothed over a small range, like a moment that
 rises steeply and then stays at a cap) fools the quadratic model: taken where the
@@ -27,9 +27,9 @@ function is nearly straight, the model does not see the bend, and its step runs 
 to where the function is steep again, and is rejected, again and again. A problem may
 name, at each ``x``, linear guards ``g + G dx >= 0`` that keep a step on this side of
 such bends: a step that would break one stops at it (the guard joins the working set for
-that step only, let go like an inequality); the
-next step, taken at the bend, sees its curvature. Guards are no constraints of the
-problem: a step that a guard stopped is never the last.
+that step only, let go like an inequality); the next step, taken at the bend, sees its
+curvature. Guards are no constraints of the problem: a step that a guard stopped is
+never the last.
 
 A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``,
 and optionally ``guards(x) -> (g, G)``.

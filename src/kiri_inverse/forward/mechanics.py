@@ -25,16 +25,17 @@ Energy, with ``EI_b = E t b^3 / 12`` the boundary ribbon's in-plane bending stif
   derivative is the end force, ``dU/dc = -4 EI_r K^2 / L^2``; a ribbon cannot be longer
   than its chord allows (``c <= L``, a taut ribbon is flat).
 
-The two ends are pulled apart to ``(1 + eps)`` times the precursor's length; the
-energy is minimized under that, the ends staying on the axis and ``c <= L``: by Newton's
-method with the exact Hessian and an active set (:mod:`kiri_inverse.core.sqp`), its steps
+The two ends are pulled apart to ``(1 + eps)`` times the precursor's length; the energy
+is minimized under that, the ends staying on the axis and ``c <= L``: by Newton's method
+with the exact Hessian and an active set (:mod:`kiri_inverse.core.sqp`), its steps
 guarded at the capped joints' bends (:meth:`_Energy.guards`), and SLSQP (analytic
-gradients) where Newton's method does not converge. The reaction force is the derivative of the minimum energy with
-respect to the ends' separation: the stretch constraint's Lagrange multiplier, found by
-least squares from the energy's gradient and those of the constraints that hold at the
-solution (it matches central differences of the energy to 1e-4). The ribbons then take
-their own ``k``, rise and tilt (the tilt from the geodesic condition of
-:mod:`kiri_inverse.forward.affine`, on the solved stations) and the surface is built as there.
+gradients) where Newton's method does not converge. The reaction force is the derivative
+of the minimum energy with respect to the ends' separation: the stretch constraint's
+Lagrange multiplier, found by least squares from the energy's gradient and those of the
+constraints that hold at the solution (it matches central differences of the energy to
+1e-4). The ribbons then take their own ``k``, rise and tilt (the tilt from the geodesic
+condition of :mod:`kiri_inverse.forward.affine`, on the solved stations) and the surface
+is built as there.
 """
 
 from __future__ import annotations
@@ -50,8 +51,8 @@ from scipy.optimize import minimize
 from ..core.elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
 from ..core.geometry import perimeter_preserving_scale, upper_half, widths
 from ..core import sqp
-from ..defaults import SOLVERS
 from ..core.numeric import bisect, one_blas_thread
+from ..defaults import SOLVERS
 from ..errors import InfeasibleError
 from ..fabrication.material import Material
 from ..fabrication.ribbons import Ribbons
@@ -401,12 +402,11 @@ def solve(
     by default the affine model's boundary.
 
     The minimizer: with ``solver`` ``"newton"`` (the default), Newton's method
-    (:func:`_newton`) from the start (a few iterations from a start near the solution, some
-    tens from the affine one); where it does not converge, SLSQP takes over as with
-    ``"slsqp"``: from the start, and where that does not converge, turns a joint by more
-    than pi or crosses itself, again from the affine start (from the affine start: SLSQP
-    from there). ``iterations`` bounds SLSQP's;
-    a solution that meets the constraints (to 1e-6 mm) when they run out is kept.
+    (:func:`_newton`) from the start (a few iterations from a start near the solution, 8 to
+    17 from the affine one); where it does not converge, SLSQP takes over as with
+    ``"slsqp"``: from the start, and where a given start does not converge, turns a joint
+    by more than pi or crosses itself, again from the affine start. ``iterations`` bounds
+    SLSQP's; a solution that meets the constraints (to 1e-6 mm) when they run out is kept.
 
     Raises
     ------

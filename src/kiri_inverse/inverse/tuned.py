@@ -16,11 +16,11 @@ are found by Nelder-Mead so that the mechanics model's shape, at the precursor's
 strain, comes nearest the target: the RMS of the distances both ways (from the target to
 the shape and back), over ``TUNE_SAMPLES`` points on each, the model solved with
 ``segments`` chain segments, each from the solution of the nearest precursor solved
-before (by Newton's method, about 7 iterations; where it does not
-converge, by SLSQP with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never
-meet SLSQP's ``ftol`` yet are converged, their distance the same to 4 digits after 150,
-300 and 1000 iterations, measured on the droplet). Each evaluation is one solve of the
-model and the distances (0.1-0.2 s on the shipped targets).
+before (by Newton's method, about 7 iterations; where it does not converge, by SLSQP
+with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never meet SLSQP's
+``ftol`` yet are converged, their distance the same to 4 digits after 150, 300 and 1000
+iterations, measured on the droplet). Each evaluation is one solve of the model and the
+distances (0.1-0.2 s on the shipped targets).
 
 Tuned under the fe model instead (``model="fe"``,
 :func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
