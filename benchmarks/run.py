@@ -202,6 +202,19 @@ def main() -> None:
     args.out.write_text(text)
 
 
+def in_turn(runs: int, kinds, call):  # noqa: ANN001, ANN201 - ({kind: median seconds}, {kind: last result})
+    """``call(kind)`` for each of ``kinds`` in turn, ``runs`` times (so that all see the
+    machine alike): each kind's median seconds and its last result."""
+    seconds: dict[str, list[float]] = {kind: [] for kind in kinds}
+    last = {}
+    for _ in range(runs):
+        for kind in kinds:
+            begin = time.perf_counter()
+            last[kind] = call(kind)
+            seconds[kind].append(time.perf_counter() - begin)
+    return {kind: statistics.median(values) for kind, values in seconds.items()}, last
+
+
 def mechanics_lines(runs: int) -> list[str]:
     """The mechanics solves' table (Markdown lines): seconds (median of ``runs``) and what
     each solution is (ribbons, how many taut, energy, reaction force): from the affine start
@@ -233,17 +246,14 @@ def mechanics_lines(runs: int) -> list[str]:
         pattern = make_pattern(outline, width, boundary)
         ribbons = Ribbons(stock, width, boundary)
         start = solve(pattern.boundary, pattern.stations, eps - 0.01, ribbons).phi
-        seconds: dict[tuple[str, bool], list[float]] = {(kind, warm): [] for warm in (False, True)
-                                                        for kind in ("slsqp", "newton")}
-        for _ in range(runs):
-            for kind, warm in seconds:
-                begin = time.perf_counter()
-                solution = solve(pattern.boundary, pattern.stations, eps, ribbons, start=start if warm else None,
-                                 solver=kind)
-                seconds[kind, warm].append(time.perf_counter() - begin)
-                if kind == "newton" and solution.minimizer != "newton":
-                    raise SystemExit(f"Newton's method did not converge on {name} at {eps} ({'warm' if warm else 'cold'})")
-        cold_slsqp, cold, slsqp, newton = (statistics.median(seconds[key]) for key in
+        kinds = [(kind, warm) for warm in (False, True) for kind in ("slsqp", "newton")]
+        seconds, solved = in_turn(runs, kinds, lambda key: solve(  # noqa: B023 - called at once
+            pattern.boundary, pattern.stations, eps, ribbons, start=start if key[1] else None, solver=key[0]))  # noqa: B023
+        for (kind, warm), found in solved.items():  # each solve is the same in every run
+            if kind == "newton" and found.minimizer != "newton":
+                raise SystemExit(f"Newton's method did not converge on {name} at {eps} ({'warm' if warm else 'cold'})")
+        solution = solved["newton", True]
+        cold_slsqp, cold, slsqp, newton = (seconds[key] for key in
                                            (("slsqp", False), ("newton", False), ("slsqp", True), ("newton", True)))
         lines.append(f"| {name} | {eps:.2f} | {width:g} / {boundary:g} | {len(pattern.stations)} | {solution.taut} | "
                      f"{solution.energy:.4f} | {solution.predicted.force:.4f} | {cold_slsqp:.3f} | {cold:.4f} | "
@@ -263,25 +273,12 @@ def mechanics_lines(runs: int) -> list[str]:
     return lines
 
 
-def in_turn(runs: int, kinds, call):  # noqa: ANN001, ANN201 - ({kind: median seconds}, {kind: last result})
-    """``call(kind)`` for each of ``kinds`` in turn, ``runs`` times (so that all see the
-    machine alike): each kind's median seconds and its last result."""
-    seconds: dict[str, list[float]] = {kind: [] for kind in kinds}
-    last = {}
-    for _ in range(runs):
-        for kind in kinds:
-            begin = time.perf_counter()
-            last[kind] = call(kind)
-            seconds[kind].append(time.perf_counter() - begin)
-    return {kind: statistics.median(values) for kind, values in seconds.items()}, last
-
-
 def tuned_lines(runs: int) -> list[str]:
-    """The tuned design's search (:func:`kiri_inverse.inverse.tuned.map_tuned`, the default
-    1.5 mm ribbons and boundary, the default shortest cut) on the shipped vase and droplet (Markdown lines): its mechanics
-    solves by Newton's method (each from the nearest precursor's solution) and by SLSQP
-    (each from the affine start, as before Newton's method), in turn ``runs`` times; the
-    median seconds and the tuned distances, which must agree."""
+    """The tuned design's search (:func:`kiri_inverse.inverse.tuned.map_tuned`, the design's
+    default ribbons and shortest cut) on the shipped vase and droplet (Markdown lines): its
+    mechanics solves by Newton's method (each from the nearest precursor's solution) and by
+    SLSQP (each from the affine start, as before Newton's method), in turn ``runs`` times;
+    the median seconds and the tuned distances, which must agree."""
     import inspect
 
     from kiri_inverse import design

@@ -43,6 +43,13 @@ def distances(made, model: str) -> str:  # noqa: ANN001 - a Design
     return f"{100 * result.to_predicted_rms / result.length:.2f} % ({100 * result.to_target_rms / result.length:.2f} %)"
 
 
+def publish(lines: list[str], name: str) -> None:
+    """Print the Markdown ``lines`` and write them to ``outputs/NAME``."""
+    text = "\n".join(lines)
+    print(text)  # noqa: T201
+    (ROOT / "outputs" / name).write_text(text)
+
+
 def table(header: list[str], rows: list[list[str]]) -> list[str]:
     return ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |",
             *("| " + " | ".join(row) + " |" for row in rows)]
@@ -83,9 +90,7 @@ def main() -> None:
         *table(["target", "boundary ribbon", "pitch", "eq4, mechanics", "isometric, mechanics"], widths),
         "",
     ]
-    text = "\n".join(lines)
-    print(text)  # noqa: T201
-    (ROOT / "outputs" / "methods.md").write_text(text)
+    publish(lines, "methods.md")
 
 
 if __name__ == "__main__":

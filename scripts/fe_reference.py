@@ -30,7 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from compare_methods import table  # scripts/, the Markdown table of the designs' checks
+from compare_methods import publish, table  # scripts/, the Markdown table of the designs' checks
 
 from kiri_inverse import design
 from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS
@@ -210,9 +210,7 @@ def main() -> None:
         "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
         "",
     ]
-    text = "\n".join(lines)
-    print(text)  # noqa: T201
-    (ROOT / "outputs" / "fe-reference.md").write_text(text)
+    publish(lines, "fe-reference.md")
 
 
 if __name__ == "__main__":

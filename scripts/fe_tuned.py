@@ -19,7 +19,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from compare_methods import table  # scripts/, the Markdown table
+from compare_methods import publish, table  # scripts/, the Markdown table
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ("droplet", "vase")
@@ -70,9 +70,7 @@ def main() -> None:
         *table(["target", "eq4", "tuned under the mechanics model", "tuned under the fe model"], rows),
         "",
     ]
-    text = "\n".join(lines)
-    print(text)  # noqa: T201
-    (ROOT / "outputs" / "fe-tuned.md").write_text(text)
+    publish(lines, "fe-tuned.md")
 
 
 if __name__ == "__main__":

@@ -157,6 +157,18 @@ class _Chain:
         segments = np.arange(len(self.steps))
         return (segments[None, :] < segments[1:, None]).astype(float)
 
+    @cached_property
+    def turning(self) -> Array:
+        """Each joint's turn from the directions, ``(N + 1, N)``: ``turning @ (phi - phi0)``
+        is the turn's change at the joints from the left end to the right, an inner joint's
+        the difference of its segments', an end's twice its segment's (the halves meet there)."""
+        n = len(self.steps)
+        rows = np.zeros((n + 1, n))
+        rows[0, 0] = rows[-1, -1] = 2.0
+        inner = np.arange(1, n)
+        rows[inner, inner - 1], rows[inner, inner] = -1.0, 1.0
+        return rows
+
     def attachment_jacobian(self, phi: Array) -> Array:
         """d y_attachment / d phi, ``(q, N)``."""
         return self.holds * (self.steps * np.cos(phi))[None, :]
@@ -321,12 +333,8 @@ class _Energy:
         the energy nearly straight) from turning back beyond :data:`BACK_TO` on its side:
         the quadratic model sees no bend there, and a step past it finds the joint stiff
         (:mod:`kiri_inverse.core.sqp`'s guards)."""
-        chain, n = self.chain, len(phi)
-        # Each joint's turn is a difference of directions (the ends: twice the end segment's).
-        rows = np.zeros((n + 1, n))
-        rows[0, 0] = rows[-1, -1] = 2.0
-        inner = np.arange(1, n)
-        rows[inner, inner - 1], rows[inner, inner] = -1.0, 1.0
+        chain = self.chain
+        rows = chain.turning
         turn = rows @ (phi - chain.phi0)
         per_turn = self.boundary_stiffness / (chain.joints * self.lateral / chain.unbraced)  # 0 where uncapped
         argument = per_turn * turn

@@ -227,7 +227,7 @@ def map_tuned(
                 raise _OutOfTime
             try:
                 if model == TUNE_MODELS[0]:  # from the solution of the nearest precursor solved so far
-                    warm = chains and solver == SOLVERS[0]
+                    warm = bool(chains) and solver == SOLVERS[0]
                     near = min(chains, key=lambda b: float(np.abs(b[0] - a).max()))[1] if warm else None
                     solution = _solved(precursor(a), ribbons, min_cut, segments, near, solver)
                     chains.append((np.array(a, dtype=float), solution.phi))
