@@ -50,6 +50,26 @@ def test_tilt_leans_outwards_at_the_ends():
     assert np.all(np.cos(shape.tilts[shape.stations < -1]) < 0)
 
 
+def test_tilt_bounds_are_the_room_to_the_outline_along_x_over_each_ribbons_reach():
+    """A ribbon at x = 10 in a circle of radius 30 with its points at heights 0 and 18 and
+    reaches 40 and 35: along y = 0 the outline is 20 away towards +x and 40 towards -x,
+    along y = 18 it is 24 - 10 = 14 and 34 away (a polygon, taken at 1024 of its points:
+    its chords cut inside by 1.5e-4). So the largest |cos a| is min(20/40, 14/35) = 0.4
+    towards +x and min(40/40, 34/35) = 34/35 towards -x. A ribbon whose reach stops short
+    of the outline is free (1), and so is one with w = 0 (its ends). Catches the sides
+    swapped, a missed edge (edges taken only within a reach too short, or only on one
+    side) and a bound over 1."""
+    from kiri_inverse.forward.affine import tilt_bounds
+
+    outline = shapes.ellipse(30.0, 30.0, count=4000)
+    f = np.array([10.0, 0.0, -5.0])
+    y = np.array([[0.0, 18.0], [0.0, 5.0], [-10.0, 10.0]])
+    w = np.array([[40.0, 35.0], [5.0, 20.0], [0.0, 0.0]])
+    towards_high, towards_low = tilt_bounds(f, y, w, outline)
+    np.testing.assert_allclose(towards_high, [0.4, 1.0, 1.0], atol=1e-5)
+    np.testing.assert_allclose(towards_low, [34.0 / 35.0, 1.0, 1.0], atol=1e-5)
+
+
 @pytest.mark.parametrize("model", ["affine", "mechanics"])
 @pytest.mark.parametrize("precursor, eps", [("circle:60", 0.3), ("ellipse:40x70", 0.2), ("biconcave:40x100:60", 1.0)])
 def test_the_surface_stays_within_the_stretched_outline(model, precursor, eps):
