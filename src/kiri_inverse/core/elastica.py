@@ -52,8 +52,9 @@ def _special():  # noqa: ANN202 - the module scipy.special
     return scipy.special
 
 
-def ellipeinc(phi: npt.ArrayLike, m: float) -> Array:
-    """Incomplete elliptic integral of the second kind ``E(phi | m)``, |phi| <= pi/2.
+def ellipeinc(phi: npt.ArrayLike, m: npt.ArrayLike) -> Array:
+    """Incomplete elliptic integral of the second kind ``E(phi | m)``, |phi| <= pi/2
+    (elementwise).
 
     Carlson's form ``sin(phi) R_F(c, d, 1) - (m/3) sin(phi)^3 R_D(c, d, 1)`` with
     ``c = cos(phi)^2``, ``d = 1 - m sin(phi)^2``.
@@ -138,25 +139,28 @@ def moduli_from_chord_ratios(ratios: npt.ArrayLike) -> Array:
     return np.asarray(np.interp(np.clip(ratios, 0.0, 1.0), table_r, table_k))
 
 
-def ribbon(length: float, k: float, samples: int) -> tuple[Array, Array, Array]:
-    """Sample one ribbon uniformly in arc length.
+def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array, Array, Array]:
+    """Sample ribbons uniformly in arc length: one for a float ``length`` and ``k``, one per
+    element where they are arrays (of one shape ``S``, the samples along a last axis).
 
     Returns
     -------
-    s : (samples,) float
+    s : (*S, samples) float
         Arc length from the midpoint, from ``-L/2`` to ``L/2``.
-    y : (samples,) float
+    y : (*S, samples) float
         Position along the chord, from ``-chord/2`` to ``chord/2``.
-    w : (samples,) float
+    w : (*S, samples) float
         Deflection from the chord (positive, zero at the ends).
     """
+    length, k = np.broadcast_arrays(np.asarray(length, dtype=float), np.asarray(k, dtype=float))
+    s = np.linspace(-0.5 * length, 0.5 * length, samples, axis=-1)
+    length, k = length[..., None], k[..., None]
     m = k * k
     lam = 2.0 * _special().ellipk(m) / length
-    s = np.linspace(-0.5 * length, 0.5 * length, samples)
     _, cn, _, phase = _special().ellipj(lam * s, m)
     y = (2.0 / lam) * ellipeinc(np.clip(phase, -np.pi / 2, np.pi / 2), m) - s
     w = (2.0 * k / lam) * cn
-    w[[0, -1]] = 0.0
+    w[..., [0, -1]] = 0.0
     return s, y, w
 
 

@@ -42,7 +42,8 @@ from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg import LinAlgError, cho_factor, cho_solve
+from scipy.linalg import LinAlgError
+from scipy.linalg.lapack import dpotrf as _potrf, dpotrs as _potrs
 
 __all__ = ["Point", "Problem", "Solution", "minimize"]
 
@@ -184,39 +185,42 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     values = np.concatenate([point.inequalities, guards[0]])
     jacobian = np.vstack([point.inequality_jacobian, guards[1]])
     delta = 0.0
+    held = np.zeros(len(values), dtype=bool)  # the working set
+    held[working] = True
     released = np.zeros(len(values), dtype=bool)  # let go in this step
+    diagonal = np.diag_indices(len(x))
     limit = 2 * len(values) + 2
     for attempt in range(limit):
         last = attempt == limit - 1  # no more changes of the working set: its step stands
+        working = np.flatnonzero(held)
         a = np.vstack([point.equality_jacobian, jacobian[working]])
         c = np.concatenate([point.equalities, values[working]])
         rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
         matrix = hessian + rho * a.T @ a
         gradient = point.gradient + rho * a.T @ c
         while True:
-            try:
-                factor = cho_factor(matrix + (delta + levenberg * size) * np.eye(len(x)), check_finite=False)
+            shifted = matrix.copy()
+            shifted[diagonal] += delta + levenberg * size
+            factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
+            if info == 0:
                 break
-            except LinAlgError:
-                delta = max(1e-10 * size, 10.0 * delta)
-        inverse_g = cho_solve(factor, gradient, check_finite=False)
-        inverse_a = cho_solve(factor, a.T, check_finite=False)
+            delta = max(1e-10 * size, 10.0 * delta)
+        solved, _ = _potrs(factor, np.column_stack([gradient, a.T]), lower=False)
+        inverse_g, inverse_a = solved[:, 0], solved[:, 1:]
         schur, right = a @ inverse_a, a @ inverse_g - c
         try:
             nu = np.linalg.solve(schur, right)
         except LinAlgError:  # dependent constraints in the working set
             nu = np.linalg.lstsq(schur, right, rcond=1e-12)[0]
         dx = inverse_a @ nu - inverse_g
-        held = nu[m_eq:]
-        pulling = held < -1e-12 * scale
+        pulling = nu[m_eq:] < -1e-12 * scale
         if pulling.any() and not last:  # let go of those pulling the wrong way
+            held[working[pulling]] = False
             released[working[pulling]] = True
-            working = working[~pulling]
             continue
-        outside = np.setdiff1d(np.flatnonzero(~released), working)
-        broken = outside[values[outside] + jacobian[outside] @ dx < -feasibility]
-        if len(broken) and not last:
-            working = np.union1d(working, broken)
+        broken = ~held & ~released & (values + jacobian @ dx < -feasibility)
+        if broken.any() and not last:
+            held |= broken
             continue
         break
     z_new = np.zeros(m)

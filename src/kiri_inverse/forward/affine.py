@@ -139,9 +139,7 @@ def place_ribbons(
     ``(q, samples, 3)``, the midpoints (the backbone, ``(q, 3)``), the rises ``A`` and the
     tilts' cosines used.
     """
-    units = {float(k): ribbon(1.0, max(float(k), 1e-6), samples)[1:] for k in np.unique(moduli)}
-    y1 = np.array([units[float(k)][0] for k in moduli]).reshape(len(f), samples)  # one unit ribbon per modulus
-    w1 = np.array([units[float(k)][1] for k in moduli]).reshape(len(f), samples)
+    _, y1, w1 = ribbon(1.0, np.maximum(moduli, 1e-6), samples)  # a unit ribbon per modulus, (q, samples)
     length = lengths[:, None]
     towards_high, towards_low = tilt_bounds(f, y_mid[:, None] + length * y1, length * w1, outline)
     cos_tilt = np.clip(cos_tilt, -towards_low, towards_high)
