@@ -79,7 +79,8 @@ def make_pattern(
         The outline crosses itself, the boundary ribbon leaves no room inside it,
         or no cut fits.
     """
-    from shapely.geometry import LineString, Polygon
+    import shapely
+    from shapely.geometry import Polygon
 
     ribbon_width, boundary_width = positive(ribbon_width, "ribbon_width"), positive(boundary_width, "boundary_width")
     count = float(np.ptp(precursor_boundary[:, 0])) / ribbon_width
@@ -103,10 +104,10 @@ def make_pattern(
     x0, y0, x1, y1 = inside.bounds
     first = int(np.ceil((x0 - centre[0]) / ribbon_width - 0.5))
     last = int(np.floor((x1 - centre[0]) / ribbon_width - 0.5))
+    xs = [centre[0] + (j + 0.5) * ribbon_width for j in range(first, last + 1)]
+    across = shapely.linestrings([[(x, y0 - 1.0), (x, y1 + 1.0)] for x in xs]) if xs else []
     cuts = []
-    for j in range(first, last + 1):
-        x = centre[0] + (j + 0.5) * ribbon_width
-        piece = LineString([(x, y0 - 1.0), (x, y1 + 1.0)]).intersection(inside)
+    for x, piece in zip(xs, shapely.intersection(across, inside), strict=True):  # all the lines at once
         for line in getattr(piece, "geoms", [piece]):
             if line.geom_type == "LineString" and line.length > max(min_cut, 1e-9):
                 (_, ya), (_, yb) = line.coords[0], line.coords[-1]
