@@ -190,13 +190,11 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     flat = np.column_stack([np.interp(s, arc, upper[:, 0]), np.interp(s, arc, upper[:, 1])])
     phi0 = np.arctan2(*np.diff(flat, axis=0)[:, ::-1].T)
     # Each ribbon holds the chain where the upper boundary crosses its station.
-    node = np.empty(len(stations), dtype=np.intp)
-    weight = np.empty(len(stations))
-    for i, x in enumerate(stations):
-        dx = np.diff(flat[:, 0])
-        hits = np.flatnonzero(((flat[:-1, 0] - x) * (flat[1:, 0] - x) <= 0) & (dx != 0))
-        j = hits[np.argmax(flat[hits, 1])]
-        node[i], weight[i] = j, (x - flat[j, 0]) / dx[j]
+    dx = np.diff(flat[:, 0])
+    x = np.asarray(stations, dtype=float)[:, None]
+    hits = ((flat[:-1, 0] - x) * (flat[1:, 0] - x) <= 0) & (dx != 0)  # (q, N): the segments across each station
+    node = np.where(hits, flat[:-1, 1], -np.inf).argmax(axis=1)  # the highest (the first of equals)
+    weight = (x[:, 0] - flat[node, 0]) / dx[node]
     # The arc between the ribbons holding the boundary on either side of each joint.
     held = np.concatenate([[0.0], np.sort(node + weight), [segments]])
     around = np.clip(np.searchsorted(held, np.arange(segments + 1), side="right"), 1, len(held) - 1)
