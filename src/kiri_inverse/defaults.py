@@ -117,12 +117,13 @@ CHECK_SEED = 0
 #: steps need (``inverse.design.warm_up``); smaller ones load too fast to hide the imports.
 WARM_UP_FACES = 300_000
 #: The tuned design (``method="tuned"``): how many hat functions shape the ribbons' length
-#: factor, how many solves of the mechanics model Nelder-Mead may make, with how many
-#: chain segments and SLSQP iterations, its first step in each factor's log, and the points
-#: sampled on each surface (with their seed, other than the check's) for the distance it
-#: minimizes.
+#: factor, how many solves of the mechanics model its Nelder-Mead searches may make
+#: together, with how many chain segments and SLSQP iterations, their first step in each
+#: factor's log and the way each search's first simplex leans (one search each, from the
+#: same start, sharing the solves), and the points sampled on each surface (with their
+#: seed, other than the check's) for the distance they minimize.
 TUNE_BUMPS = 5
-TUNE_EVALUATIONS = 120
+TUNE_EVALUATIONS = 160
 TUNE_SEGMENTS = 80
 TUNE_ITERATIONS = 200
 #: The forward models a tuned design can be tuned under (the first is the default).
@@ -131,6 +132,7 @@ TUNE_MODELS = ("mechanics", "fe")
 #: is the default).
 SOLVERS = ("newton", "slsqp")
 TUNE_STEP = 0.15
+TUNE_LEANS = (1.0, -1.0)
 TUNE_SAMPLES = 3000
 TUNE_SEED = 7
 #: A geodesic less than this much longer than its chord (relative) means a flat target.

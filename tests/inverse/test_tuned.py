@@ -67,6 +67,23 @@ def test_tuned_design_is_nearer_its_target_under_the_mechanics_model_than_eq4_an
 
 
 @pytest.mark.slow
+def test_two_searches_leaning_each_way_find_a_nearer_spheroid_than_one(monkeypatch):
+    """The distance has more than one local minimum: from the isometric spheroid a search
+    whose first simplex leans up ends at 3.2 % of the length, one leaning down at 2.35 %.
+    The tuning keeps the nearer of the two (below 2.5 %); with the searches leaning up
+    only (the mutant) it ends above 3 %."""
+    import kiri_inverse as ki
+    import kiri_inverse.inverse.tuned as tuned
+
+    from ..conftest import ROOT
+
+    spheroid = ROOT / "targets" / "spheroid.stl"
+    assert ki.design(spheroid, method="tuned").precursor.distance < 0.025
+    monkeypatch.setattr(tuned, "TUNE_LEANS", (1.0,))
+    assert ki.design(spheroid, method="tuned").precursor.distance > 0.03
+
+
+@pytest.mark.slow
 def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
     """The search stops at the first solve past the limit; the precursor is the nearest of
     those solved (never farther than the untuned start), and the results say so."""
@@ -91,11 +108,13 @@ def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
 
 
 @pytest.mark.slow
-def test_tuned_under_the_fe_model_measures_the_fe_shape():
-    # Two evaluations under the fe model from the design tuned under the mechanics model
-    # (the fe simulation of the vase's isometric precursor does not converge): the start's
-    # distance is the fe shape's, not the mechanics model's (a model not passed down to the
-    # evaluations would give the latter).
+def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_can_solve():
+    # Two starts under the fe model: the vase's isometric precursor (weights 0), whose fe
+    # simulation does not converge, and a tuned one whose simulation does (weights from a
+    # search under the mechanics model). So the search starts from the second, having
+    # solved both (one that took the first would have failed, one that skipped it would
+    # count 1 evaluation): its start's distance is the fe shape's of that precursor, not
+    # the mechanics model's (a model not passed down to the evaluations would give that).
     pytest.importorskip("openseespy.opensees")
     import kiri_inverse as ki
     from kiri_inverse.core.geometry import sample_surface
@@ -111,12 +130,14 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape():
     target = ki.design(ROOT / "targets" / "vase.stl", check=False).target
     stations = measure_stations(target)
     min_cut = Rules().min_cut  # the design's own cut pattern (with min_cut 0 the fe run stops short)
-    under_mechanics = map_tuned(target, Ribbons(PET, 1.5, 1.5), min_cut, stations=stations)
-    tuned = map_tuned(target, Ribbons(PET, 1.5, 1.5), min_cut, evaluations=2, stations=stations, model="fe",
-                      start=under_mechanics.weights)
+    ribbons = Ribbons(PET, 1.5, 1.5)
+    converging = np.array([-0.018, 0.0872, 0.0451, 0.0142, -0.0816])
+    tuned = map_tuned(target, ribbons, min_cut, evaluations=2, stations=stations, model="fe",
+                      start=[np.zeros(5), converging])
     assert tuned.model == "fe" and tuned.evaluations == 2 and tuned.distance <= tuned.start_distance
     surface = Surface(target.vertices, target.faces)
     points = sample_surface(surface.triangles, TUNE_SAMPLES, TUNE_SEED)
-    fe = tuned_distance(under_mechanics, surface, points, target.length, Ribbons(PET, 1.5, 1.5), min_cut, model="fe")
+    chosen = map_tuned(target, ribbons, min_cut, evaluations=1, stations=stations, start=converging)
+    fe = tuned_distance(chosen, surface, points, target.length, ribbons, min_cut, model="fe")
     assert tuned.start_distance == pytest.approx(fe, rel=1e-9)
-    assert abs(fe - under_mechanics.distance) > 1e-3
+    assert abs(fe - chosen.distance) > 1e-3

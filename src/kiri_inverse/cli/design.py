@@ -139,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="eq4: the paper's Eq. 4 from one geodesic (default); isometric: every "
                         "station's geodesic, the boundary's length kept locally; tuned: those ribbons' "
                         "lengths tuned so that the mechanics model's shape comes nearest the target "
-                        "(about half a minute on the shipped targets)")
+                        "(about ten seconds on the shipped targets)")
     parser.add_argument("--time-limit", type=seconds, metavar="SECONDS",
                         help="with --method tuned: stop the search at the first solve past SECONDS and keep "
                         "the best precursor found (the summary and the report say so)")

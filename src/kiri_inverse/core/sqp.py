@@ -98,16 +98,16 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
 
     Converged when, with the multipliers of the step's model at the current point, the
     Lagrangian's gradient is within ``tolerance`` of the start's gradient's largest
-    component, every constraint within ``feasibility`` of holding, and the working set's
-    multipliers not negative. ``iterations`` bounds the factorizations (a rejected step
-    counts).
+    component (of 1 where the start's gradient is 0), every constraint within
+    ``feasibility`` of holding, and the working set's multipliers not negative.
+    ``iterations`` bounds the factorizations (a rejected step counts).
     """
     x = np.array(start, dtype=float)
     guards = getattr(problem, "guards", _no_guards)
     point = problem.at(x)
     working = np.flatnonzero(point.inequalities <= feasibility)
     y, z = _multipliers(point, working)
-    scale = max(float(np.abs(point.gradient).max(initial=0.0)), 1e-300)
+    scale = float(np.abs(point.gradient).max(initial=0.0)) or 1.0  # at a stationary start: absolute
     penalty, levenberg, error = 0.0, 0.0, np.inf
     for iteration in range(iterations):
         dx, y_new, z_new, working, guarded = _step(problem, x, point, guards(x), y, z, working, levenberg,

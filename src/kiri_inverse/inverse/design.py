@@ -312,8 +312,8 @@ def design(
         (:mod:`kiri_inverse.inverse.eq4`), every station's geodesic
         (:mod:`kiri_inverse.inverse.isometric`), or those ribbons' lengths tuned so that
         the mechanics model's shape comes nearest the target
-        (:mod:`kiri_inverse.inverse.tuned`; about half a minute on the shipped targets, and twice that
-        with ``sheet_length``).
+        (:mod:`kiri_inverse.inverse.tuned`; about ten seconds on the shipped targets, and twice
+        that with ``sheet_length``).
     model : {"affine", "mechanics", "fe"}, optional
         The forward model of the check (:mod:`kiri_inverse.forward.models`); default for
         the ``tuned`` method the model it is tuned under (``tune_model``), ``affine`` for

@@ -23,11 +23,14 @@ The target is taken as mirror-symmetric about the xz plane (as :func:`orient` ch
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import numpy.typing as npt
 
+from ..core import sqp
 from ..core.geometry import polyline_length, upper_half
+from ..core.numeric import one_blas_thread
 from ..errors import InfeasibleError
 from ..mesh.orient import Target
 from .curves import geodesics
@@ -36,6 +39,9 @@ from .eq4 import Precursor
 __all__ = ["Stations", "map_isometric", "measure_stations", "precursor_from_lengths"]
 
 Array = npt.NDArray[np.float64]
+
+#: Steps :func:`_half_width_steps`' quadratic program may take (it takes one to three).
+HALF_WIDTH_ITERATIONS = 40
 
 
 @dataclass(frozen=True)
@@ -124,34 +130,49 @@ def map_isometric(target: Target, stations: int | None = None) -> Precursor:
     return precursor_from_lengths(measured, measured.lengths)
 
 
+@dataclass(frozen=True)
+class _HalfWidths:
+    """:func:`_half_width_steps`' least squares as a problem for
+    :func:`kiri_inverse.core.sqp.minimize`: the steps ``dh`` whose half-widths
+    ``below @ dh`` come nearest ``wanted``, summing to 0, each within ``[-ds, ds]``."""
+
+    wanted: Array
+    ds: Array
+
+    @cached_property
+    def below(self) -> Array:
+        n = len(self.wanted)
+        return np.tril(np.ones((n, n + 1)))  # half-width at station i = sum of the steps before it
+
+    @cached_property
+    def bounds(self) -> Array:
+        return np.vstack([-np.eye(len(self.ds)), np.eye(len(self.ds))])
+
+    def at(self, dh: Array) -> sqp.Point:
+        error = self.below @ dh - self.wanted
+        return sqp.Point(float(error @ error), 2.0 * self.below.T @ error, np.array([dh.sum()]),
+                         np.ones((1, len(dh))), np.concatenate([self.ds - dh, self.ds + dh]), self.bounds)
+
+    def hessian(self, dh: Array, point: sqp.Point, y: Array, z: Array) -> Array:
+        return 2.0 * self.below.T @ self.below  # the constraints are linear
+
+
 def _half_width_steps(wanted: Array, ds: Array) -> Array:
     """Steps ``dh`` (``n + 1``) of the half-width from the left end through the ``n``
     stations to the right end: the half-widths ``cumsum(dh)`` nearest ``wanted`` in least
     squares, each step no longer than the boundary's arc ``ds`` there, the ends at 0.
 
-    Where the wanted half-widths never change faster than the arc, they are the answer.
+    Where the wanted half-widths never change faster than the arc, they are the answer;
+    elsewhere the convex quadratic program is solved by :func:`kiri_inverse.core.sqp.minimize`
+    from the steps clipped to the arcs (an active set: exact, in one to three steps on the
+    shipped targets' tuning).
     """
     steps = np.diff(np.concatenate([[0.0], wanted, [0.0]]))
     if np.all(np.abs(steps) <= ds):
         return steps
-    from scipy.optimize import minimize
-
-    n = len(wanted)
-    below = np.tril(np.ones((n, n + 1)))  # half-width at station i = sum of the steps before it
-
-    def objective(dh: Array) -> tuple[float, Array]:
-        error = below @ dh - wanted
-        return float(error @ error), 2.0 * below.T @ error
-
-    result = minimize(
-        objective,
-        np.clip(steps, -ds, ds),
-        jac=True,
-        method="SLSQP",
-        bounds=list(zip(-ds, ds, strict=True)),
-        constraints=[{"type": "eq", "fun": lambda dh: np.array([dh.sum()]), "jac": lambda dh: np.ones((1, n + 1))}],
-        options={"maxiter": 500, "ftol": 1e-10},  # at 1e-14 its line search gives up at the optimum
-    )
+    with one_blas_thread():  # small dense factorizations
+        result = sqp.minimize(_HalfWidths(wanted, ds), np.clip(steps, -ds, ds), HALF_WIDTH_ITERATIONS)
     if not result.success:
-        raise InfeasibleError(f"the isometric precursor cannot be found: {result.message}")
+        raise InfeasibleError(f"the isometric precursor cannot be found: its least squares did not converge in "
+                              f"{HALF_WIDTH_ITERATIONS} steps")
     return np.clip(result.x, -ds, ds)

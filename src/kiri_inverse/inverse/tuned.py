@@ -14,7 +14,12 @@ smooth factor ``exp(sum_j a_j h_j(x))``, the ``h_j`` hat functions centred at ``
 points evenly across the target. The ``a_j`` start at 0 (the isometric precursor) and
 are found by Nelder-Mead so that the mechanics model's shape, at the precursor's own
 strain, comes nearest the target: the RMS of the distances both ways (from the target to
-the shape and back), over ``TUNE_SAMPLES`` points on each, the model solved with
+the shape and back), over ``TUNE_SAMPLES`` points on each. The distance has more than one
+local minimum, and which one a search ends in depends on where its first simplex leans:
+so two searches start from the same point, their simplices leaning each way
+(``TUNE_LEANS``), each with half the solves, and the nearest precursor either found is
+kept (one search of 120 solves leaning up, one leaning down: the vase 1.12 % and 0.93 %,
+the droplet 2.09 % and 2.13 %, the spheroid 3.22 % and 2.35 %). The model is solved with
 ``segments`` chain segments, each from the solution of the nearest precursor solved
 before (by Newton's method, about 7 iterations; where it does not converge, by SLSQP
 with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never meet SLSQP's
@@ -43,6 +48,7 @@ from ..defaults import (
     TUNE_BUMPS,
     TUNE_EVALUATIONS,
     TUNE_ITERATIONS,
+    TUNE_LEANS,
     TUNE_MODELS,
     TUNE_SAMPLES,
     TUNE_SEED,
@@ -85,6 +91,9 @@ class Tuned(Precursor):
         The search reached its time limit: the precursor is the best found by then.
     model : str
         The forward model it was tuned under.
+    searches : tuple of (float, (bumps,) float)
+        Where each search ended (its simplex leaning one way, ``TUNE_LEANS``): its nearest
+        distance and weights, the nearest first (the first is ``distance`` and ``weights``).
     """
 
     stations: Array
@@ -95,6 +104,7 @@ class Tuned(Precursor):
     evaluations: int
     stopped_early: bool = False
     model: str = TUNE_MODELS[0]
+    searches: tuple[tuple[float, Array], ...] = ()
 
 
 class _OutOfTime(Exception):
@@ -180,10 +190,11 @@ def map_tuned(
     ``fe`` (the finite-element sheet, each evaluation a simulation of about a minute: use
     ``time_limit``).
 
-    The search starts from the weights ``start`` (default: the isometric precursor's, 0;
+    The searches start from the weights ``start`` (``(bumps,)``, or ``(k, bumps)``: the
+    first of them that the model can be solved for; default: the isometric precursor's, 0;
     under the fe model, whose simulation of the isometric precursors of the shipped
-    targets does not converge, from those tuned under the mechanics model first, that
-    search bounded by ``time_limit`` too).
+    targets does not converge, where the searches under the mechanics model ended, run
+    first and bounded by ``time_limit`` too, the nearest first).
 
     ``surface`` is the target made ready for distances (:class:`kiri_inverse.forward.distance.Surface`;
     made here if not given); ``stations`` its measured geodesics (measured here if not
@@ -191,8 +202,9 @@ def map_tuned(
     mechanics model ``solver`` is its minimizer (:data:`kiri_inverse.defaults.SOLVERS`):
     Newton's method from the nearest precursor's solution, or SLSQP from the affine start
     (the tuning as it was before Newton's method, for comparisons). With
-    ``time_limit`` (seconds) the search stops at the first solve past it and keeps the best
-    precursor found (``stopped_early``); ``progress(done, most)`` is told of each solve.
+    ``time_limit`` (seconds, counted once the start is solved) the search stops at the
+    first solve past it and keeps the best precursor found (``stopped_early``);
+    ``progress(done, most)`` is told of each solve.
 
     Raises
     ------
@@ -211,19 +223,24 @@ def map_tuned(
     def precursor(a: Array) -> Precursor:
         return precursor_from_lengths(measured, measured.lengths * np.exp(a @ hats))
 
-    if start is None and model != TUNE_MODELS[0]:
-        start = map_tuned(target, ribbons, min_cut, surface, bumps, evaluations, segments, measured, time_limit,
-                          progress).weights
+    if start is not None:
+        starts = list(np.atleast_2d(np.asarray(start, dtype=float)))
+    elif model != TUNE_MODELS[0]:  # each search's nearest under the mechanics model, the nearest first
+        starts = [where for _, where in map_tuned(target, ribbons, min_cut, surface, bumps, evaluations, segments,
+                                                  measured, time_limit, progress).searches]
+    else:
+        starts = [np.zeros(bumps)]
 
     solved: dict[bytes, float] = {}  # Nelder-Mead asks for its start again: each point is solved once
     best: list[tuple[float, Array]] = []  # the nearest so far, and where
+    reached: list[tuple[float, Array]] = []  # the nearest in the search under way
     chains: list[tuple[Array, Array]] = []  # the mechanics model's solutions: weights, chain directions
-    deadline = None if time_limit is None else time.monotonic() + time_limit
+    deadline = None  # set once the start is found
 
     def distance(a: Array) -> float:
         key = np.asarray(a, dtype=float).tobytes()
         if key not in solved:
-            if deadline is not None and solved and time.monotonic() > deadline:
+            if deadline is not None and time.monotonic() > deadline:
                 raise _OutOfTime
             try:
                 if model == TUNE_MODELS[0]:  # from the solution of the nearest precursor solved so far
@@ -237,24 +254,37 @@ def map_tuned(
                                                  segments, model)
             except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
                 solved[key] = np.inf
-            if not best or solved[key] < best[0][0]:
-                best[:] = [(solved[key], np.array(a, dtype=float))]
             if progress is not None:
                 progress(len(solved), evaluations)
+        for nearest in (best, reached):
+            if not nearest or solved[key] < nearest[0][0]:
+                nearest[:] = [(solved[key], np.array(a, dtype=float))]
         return solved[key]
 
-    start = np.zeros(bumps) if start is None else np.asarray(start, dtype=float)
-    start_distance = distance(start)
-    if not np.isfinite(start_distance):
-        raise InfeasibleError(f"the {model} model cannot be solved for the precursor the search starts from, "
-                              "so it cannot be tuned")
-    simplex = np.vstack([start, start + TUNE_STEP * np.eye(bumps)])
+    for start in starts:  # the first the model can be solved for
+        start_distance = distance(start)
+        if np.isfinite(start_distance):
+            break
+    else:
+        which = ("the precursor the search starts from" if len(starts) == 1 else
+                 f"any of the {len(starts)} precursors the search could start from (those tuned under the "
+                 f"{TUNE_MODELS[0]} model)")
+        raise InfeasibleError(f"the {model} model cannot be solved for {which}, so it cannot be tuned")
+    deadline = None if time_limit is None else time.monotonic() + time_limit
     stopped_early = False
-    try:
-        minimize(distance, start, method="Nelder-Mead",
-                 options={"maxfev": evaluations, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
-    except _OutOfTime:
-        stopped_early = True
+    searches = []
+    for n, sign in enumerate(TUNE_LEANS):  # each search from the start, its simplex leaning one way
+        simplex = np.vstack([start, start + sign * TUNE_STEP * np.eye(bumps)])
+        share = round((n + 1) * evaluations / len(TUNE_LEANS)) - len(solved)
+        reached.clear()
+        try:
+            minimize(distance, start, method="Nelder-Mead",
+                     options={"maxfev": max(share, 1), "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
+        except _OutOfTime:
+            stopped_early = True
+        searches.append(reached[0])
+        if stopped_early:
+            break
     nearest, where = best[0]
     found = precursor(where)
     return Tuned(
@@ -270,4 +300,5 @@ def map_tuned(
         evaluations=len(solved),
         stopped_early=stopped_early,
         model=model,
+        searches=tuple(sorted(searches, key=lambda found: found[0])),
     )

@@ -77,6 +77,7 @@ def design_report(design: Design) -> dict[str, Any]:
             "factors": design.precursor.factors.tolist(),
             "start_distance_fraction": design.precursor.start_distance,
             "distance_fraction": design.precursor.distance,
+            "search_distance_fractions": [found for found, _ in design.precursor.searches],
             "evaluations": design.precursor.evaluations,
             "stopped_early": design.precursor.stopped_early,
             "model": design.precursor.model,
