@@ -223,6 +223,7 @@ def map_tuned(
     def precursor(a: Array) -> Precursor:
         return precursor_from_lengths(measured, measured.lengths * np.exp(a @ hats))
 
+    origin = "given" if start is not None else f"tuned under the {TUNE_MODELS[0]} model"
     if start is not None:
         starts = list(np.atleast_2d(np.asarray(start, dtype=float)))
     elif model != TUNE_MODELS[0]:  # each search's nearest under the mechanics model, the nearest first
@@ -267,8 +268,7 @@ def map_tuned(
             break
     else:
         which = ("the precursor the search starts from" if len(starts) == 1 else
-                 f"any of the {len(starts)} precursors the search could start from (those tuned under the "
-                 f"{TUNE_MODELS[0]} model)")
+                 f"any of the {len(starts)} precursors the search could start from (those {origin})")
         raise InfeasibleError(f"the {model} model cannot be solved for {which}, so it cannot be tuned")
     deadline = None if time_limit is None else time.monotonic() + time_limit
     stopped_early = False
