@@ -282,14 +282,15 @@ def tuned_lines(runs: int) -> list[str]:
     import inspect
 
     from kiri_inverse import design
-    from kiri_inverse.defaults import SOLVERS
+    from kiri_inverse.defaults import SOLVERS, TUNE_EVALUATIONS, TUNE_LEANS
     from kiri_inverse.fabrication.ribbons import Ribbons
     from kiri_inverse.fabrication.rules import Rules
     from kiri_inverse.inverse.isometric import measure_stations
     from kiri_inverse.inverse.tuned import map_tuned
 
     lines = [
-        f"The tuned design's search (120 evaluations, the stations measured once), its mechanics solves by "
+        f"The tuned design's search ({len(TUNE_LEANS)} Nelder-Mead searches sharing {TUNE_EVALUATIONS} evaluations, the "
+        f"stations measured once), its mechanics solves by "
         f"Newton's method (from the nearest precursor's solution) and by SLSQP (from the affine start), in turn "
         f"{runs} times:",
         "",

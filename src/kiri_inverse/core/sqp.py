@@ -32,7 +32,7 @@ curvature. Guards are no constraints of the problem: a step that a guard stopped
 never the last.
 
 A problem is an object with ``at(x) -> Point`` and ``hessian(x, point, y, z) -> (n, n)``,
-and optionally ``guards(x) -> (g, G)``.
+and optionally ``guards(x) -> (g, G)`` and a gradient ``scale`` for the convergence test.
 """
 
 from __future__ import annotations
@@ -97,8 +97,9 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
     """Minimize ``problem`` from ``start`` (see the module's text).
 
     Converged when, with the multipliers of the step's model at the current point, the
-    Lagrangian's gradient is within ``tolerance`` of the start's gradient's largest
-    component (of 1 where the start's gradient is 0), every constraint within
+    Lagrangian's gradient is within ``tolerance`` of the problem's ``scale`` (if it has
+    one; else of the start's gradient's largest component, or of 1 where that is 0: a
+    start nearly stationary needs a scale of its own), every constraint within
     ``feasibility`` of holding, and the working set's multipliers not negative.
     ``iterations`` bounds the factorizations (a rejected step counts).
     """
@@ -107,7 +108,7 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
     point = problem.at(x)
     working = np.flatnonzero(point.inequalities <= feasibility)
     y, z = _multipliers(point, working)
-    scale = float(np.abs(point.gradient).max(initial=0.0)) or 1.0  # at a stationary start: absolute
+    scale = getattr(problem, "scale", None) or float(np.abs(point.gradient).max(initial=0.0)) or 1.0
     penalty, levenberg, error = 0.0, 0.0, np.inf
     for iteration in range(iterations):
         dx, y_new, z_new, working, guarded = _step(problem, x, point, guards(x), y, z, working, levenberg,

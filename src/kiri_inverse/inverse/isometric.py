@@ -40,7 +40,7 @@ __all__ = ["Stations", "map_isometric", "measure_stations", "precursor_from_leng
 
 Array = npt.NDArray[np.float64]
 
-#: Steps :func:`_half_width_steps`' quadratic program may take (it takes one to three).
+#: Steps :func:`_half_width_steps`' quadratic program may take (it takes one).
 HALF_WIDTH_ITERATIONS = 40
 
 
@@ -139,6 +139,13 @@ class _HalfWidths:
     wanted: Array
     ds: Array
 
+    @property
+    def scale(self) -> float:
+        """The gradient's scale: its size where the half-widths are off by their own size.
+        (The steps clipped to the arcs, the start, can be stationary but for the ends'
+        condition: their gradient, 1e-13, is no scale.)"""
+        return 2.0 * float(np.abs(self.wanted).sum())
+
     @cached_property
     def below(self) -> Array:
         n = len(self.wanted)
@@ -164,8 +171,8 @@ def _half_width_steps(wanted: Array, ds: Array) -> Array:
 
     Where the wanted half-widths never change faster than the arc, they are the answer;
     elsewhere the convex quadratic program is solved by :func:`kiri_inverse.core.sqp.minimize`
-    from the steps clipped to the arcs (an active set: exact, in one to three steps on the
-    shipped targets' tuning).
+    from the steps clipped to the arcs (an active set: exact, in one step in each of the
+    vase's tuning's 81 solves that need it).
     """
     steps = np.diff(np.concatenate([[0.0], wanted, [0.0]]))
     if np.all(np.abs(steps) <= ds):
