@@ -46,5 +46,20 @@ def test_isometric_half_widths_keep_the_boundary_length_where_geodesics_change_t
     # The least-squares optimum, found again by another solver (the ends' condition as a
     # heavily weighted row).
     below = np.tril(np.ones((4, 5)))
-    other = lsq_linear(np.vstack([below, 1e6 * np.ones(5)]), np.r_[wanted, 0.0], bounds=(-ds, ds)).x
-    np.testing.assert_allclose(below @ steps, below @ other, atol=1e-5)
+    other = lsq_linear(np.vstack([below, 1e6 * np.ones(5)]), np.r_[wanted, 0.0], bounds=(-ds, ds), tol=1e-14).x
+    np.testing.assert_allclose(below @ steps, below @ other, atol=1e-9)
+
+
+def test_isometric_half_widths_from_a_start_stationary_but_for_the_ends_condition():
+    """Half-widths of a sine bow (to 1 um) across 40 stations, the last one 3 mm where the
+    arc to the end is 1 mm: only the last step is clipped, so the start is the optimum
+    but for the steps' sum (its gradient 1e-14, rounding), and the answer is the bow with
+    its last half-width 1 mm. Catches a convergence test scaled by that gradient (it
+    never converges: the tuning then took a precursor of the spheroid for no sheet)."""
+    from kiri_inverse.inverse.isometric import _half_width_steps
+
+    wanted = np.round(10.0 * np.sin(np.linspace(0.0, np.pi, 42)[1:-1]), 3)
+    wanted[-1] = 3.0
+    ds = np.full(41, 2.0)
+    ds[-1] = 1.0
+    np.testing.assert_allclose(_half_width_steps(wanted, ds), np.diff(np.r_[0.0, wanted[:-1], 1.0, 0.0]), atol=1e-9)
