@@ -7,7 +7,7 @@ forward check run under the affine and the mechanics model, as :func:`kiri_inver
 runs it (:func:`kiri_inverse.forward.models.predict`, 10^4 points on each surface, the mechanics
 model with 160 chain segments). Prints a Markdown table of the target -> predicted RMS (and
 predicted -> target) as a share of the target's length, with eps_re, and writes it to
-outputs/methods.md. The tuned designs take about half a minute each.
+outputs/methods.md. The tuned designs take about ten seconds each.
 
 A second table checks the Eq. 4 and the isometric designs under the mechanics model for
 other boundary ribbon widths and cut pitches than the defaults (1.5 mm each), both
