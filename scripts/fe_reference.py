@@ -15,12 +15,12 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    each model's shape to the target (target -> shape RMS, shape -> target RMS, and the
    largest of the two ways), as a share of the target's length; and, where the fe run
    converges, how far the affine and the mechanics models' shapes are from the fe shape.
-3. The mesh: the vase's Eq. 4 design under the fe model at the default mesh and at half
-   the element sizes, with the ribbons that left their seeded branch
+3. The mesh: the vase's and the droplet's Eq. 4 designs under the fe model at the default
+   mesh and at half the element sizes, with the ribbons that left their seeded branch
    (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
-Takes about half an hour on two cores.
+Takes about 40 minutes (one process).
 """
 
 from __future__ import annotations
@@ -48,6 +48,8 @@ ROOT = Path(__file__).resolve().parents[1]
 BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
          ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.47, 0.75))
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
+#: The Eq. 4 designs simulated again at half the element sizes (the two whose fe runs reach eps_re).
+MESHED = ("vase", "droplet")
 
 
 def apart(shape, reference, length: float) -> str:  # noqa: ANN001 - two Predicted
@@ -151,26 +153,33 @@ def design_rows() -> tuple[list[list[str]], list[str]]:
 
 
 def mesh_rows() -> list[list[str]]:
-    made = design(ROOT / "targets" / "vase.stl", method="eq4", check=False)
-    pattern = made.pattern
-    boundary = pattern.boundary
-    clamps = default_tabs(boundary, pattern.boundary_width)
-    ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
-    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
     rows = []
-    for element, segments in ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS)):
-        start = time.perf_counter()
-        run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
-                                segments=segments)
-        seconds = time.perf_counter() - start
-        shape = run.predicted
-        on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
-        d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
-        against, higher = shape.off_branch()
-        rows.append([f"{element:g}", f"{segments}", f"{run.nodes}", f"{shape.force:.4f}",
-                     f"{np.max(np.abs(shape.rises)):.3f}", f"{100 * d.to_predicted_rms / d.length:.2f}",
-                     f"{len(against)} / {len(higher)}", f"{seconds:.0f}"])
-        print(" | ".join(rows[-1]), flush=True)  # noqa: T201
+    for name in MESHED:
+        made = design(ROOT / "targets" / f"{name}.stl", method="eq4", check=False)
+        pattern = made.pattern
+        boundary = pattern.boundary
+        clamps = default_tabs(boundary, pattern.boundary_width)
+        ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
+        target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
+        meshes = (fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS)
+        for element, segments in meshes:
+            start = time.perf_counter()
+            cells = [name, f"{element:g}", f"{segments}"]
+            try:
+                run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
+                                        segments=segments)
+            except InfeasibleError as error:
+                rows.append(cells + [f"no shape: {error}"] + ["-"] * 5 + [f"{time.perf_counter() - start:.0f}"])
+                continue
+            seconds = time.perf_counter() - start
+            shape = run.predicted
+            on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
+            d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
+            against, higher = shape.off_branch()
+            rows.append(cells + [f"{run.nodes}", f"{shape.force:.4f}", f"{np.max(np.abs(shape.rises)):.3f}",
+                                 f"{100 * d.to_predicted_rms / d.length:.2f}", f"{len(against)} / {len(higher)}",
+                                 f"{seconds:.0f}"])
+            print(" | ".join(rows[-1]), flush=True)  # noqa: T201
     return rows
 
 
@@ -200,12 +209,12 @@ def main() -> None:
         + "; ".join(nearer(basic, lambda row: f"{row[0]} at {row[3]}")
                     + nearer(designs, lambda row: f"{row[0]} {row[1]}")) + ".",
         "",
-        "The fe model's mesh, on the vase's Eq. 4 design (largest element along the boundary ribbon, "
-        "elements a ribbon; distance as above, target -> shape RMS; off their branch: the buckled ribbons "
-        "gone to the other side than seeded / not in their first mode):",
+        "The fe model's mesh, on the vase's and the droplet's Eq. 4 designs (largest element along the "
+        "boundary ribbon, elements a ribbon; distance as above, target -> shape RMS; off their branch: the "
+        "buckled ribbons gone to the other side than seeded / not in their first mode):",
         "",
-        *table(["element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)", "off their branch",
-                "seconds"], mesh),
+        *table(["design", "element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)",
+                "off their branch", "seconds"], mesh),
         "",
         "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
         "",
