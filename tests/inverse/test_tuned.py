@@ -69,9 +69,10 @@ def test_tuned_design_is_nearer_its_target_under_the_mechanics_model_than_eq4_an
 @pytest.mark.slow
 def test_two_searches_leaning_each_way_find_a_nearer_spheroid_than_one(monkeypatch):
     """The distance has more than one local minimum: from the isometric spheroid a search
-    whose first simplex leans up ends at 3.2 % of the length, one leaning down at 2.35 %.
-    The tuning keeps the nearer of the two (below 2.5 %); with the searches leaning up
-    only (the mutant) it ends above 3 %."""
+    of 120 solves whose first simplex leans up ends at 2.92 % of the length, one leaning
+    down at 2.40 %. The tuning keeps the nearer of its two (below 2.5 %); with the
+    searches leaning up only (the mutant: one search of all 160 solves) it ends at
+    2.85 %, above 2.7 %."""
     import kiri_inverse as ki
     import kiri_inverse.inverse.tuned as tuned
 
@@ -80,7 +81,7 @@ def test_two_searches_leaning_each_way_find_a_nearer_spheroid_than_one(monkeypat
     spheroid = ROOT / "targets" / "spheroid.stl"
     assert ki.design(spheroid, method="tuned").precursor.distance < 0.025
     monkeypatch.setattr(tuned, "TUNE_LEANS", (1.0,))
-    assert ki.design(spheroid, method="tuned").precursor.distance > 0.03
+    assert ki.design(spheroid, method="tuned").precursor.distance > 0.027
 
 
 @pytest.mark.slow

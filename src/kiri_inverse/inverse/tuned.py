@@ -19,7 +19,7 @@ local minimum, and which one a search ends in depends on where its first simplex
 so two searches start from the same point, their simplices leaning each way
 (``TUNE_LEANS``), each with half the solves, and the nearest precursor either found is
 kept (one search of 120 solves leaning up, one leaning down: the vase 1.12 % and 0.93 %,
-the droplet 2.09 % and 2.13 %, the spheroid 3.22 % and 2.35 %). The model is solved with
+the droplet 2.09 % and 2.13 %, the spheroid 2.92 % and 2.40 %). The model is solved with
 ``segments`` chain segments, each from the solution of the nearest precursor solved
 before (by Newton's method, about 7 iterations; where it does not converge, by SLSQP
 with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never meet SLSQP's
