@@ -169,7 +169,7 @@ def mesh_rows() -> list[list[str]]:
                 run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
                                         segments=segments)
             except InfeasibleError as error:
-                rows.append(cells + [f"no shape: {error}"] + ["-"] * 5 + [f"{time.perf_counter() - start:.0f}"])
+                rows.append(cells + [f"no shape: {error}"] + ["-"] * 4 + [f"{time.perf_counter() - start:.0f}"])
                 continue
             seconds = time.perf_counter() - start
             shape = run.predicted
