@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import re
 import time
+from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +51,8 @@ BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
 #: The Eq. 4 designs simulated again at half the element sizes (the two whose fe runs reach eps_re).
 MESHED = ("vase", "droplet")
+#: The runs go in this many processes at once (this machine's cores).
+PROCESSES = 2
 
 
 def apart(shape, reference, length: float) -> str:  # noqa: ANN001 - two Predicted
@@ -88,32 +91,35 @@ def reach(precursor: str, strain: float, width: float):  # -> (float, ForwardDes
         return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1]), None
 
 
-def basic_rows() -> list[list[str]]:
-    rows = []
-    for precursor, strain, width in BASIC:
-        start = time.perf_counter()
-        reached, fe_shape = reach(precursor, strain, width)
-        compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
-        # A run to a lower strain takes other steps, and may stop short of it too: then 0.05 lower.
-        while fe_shape is None and compared > 0:
-            fe_shape = reach(precursor, compared, width)[1]
-            compared = compared if fe_shape is not None else compared - 0.05
-        cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
-        if fe_shape is None:
-            rows.append(cells + ["-"] * 5)
-            continue
-        shapes = {model: fe_shape if model == "fe" else
-                  forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
-                  for model in MODELS}
-        forces = " / ".join(f"{shapes[m].predicted.force:.3f}" for m in MODELS[1:])
-        rises = " / ".join(f"{np.max(np.abs(shapes[m].predicted.rises)):.2f}" for m in MODELS)
-        gauss = " / ".join(f"{shapes[m].curvature.normalized_centre_gaussian:+.3f}" for m in MODELS)
-        lowest = " / ".join(f"{shapes[m].predicted.vertices[:, 2].min():.2f}" for m in MODELS)
-        fe_length = float(np.ptp(shapes["fe"].predicted.vertices[:, 0]))
-        near = from_fe({m: shapes[m].predicted for m in MODELS}, fe_length)
-        rows.append(cells + [forces, rises, gauss, lowest, near])
-        print(" | ".join(rows[-1]), f"({time.perf_counter() - start:.0f} s)", flush=True)  # noqa: T201
-    return rows
+def snapped(shape) -> str:  # noqa: ANN001 - a Predicted
+    """Where the fe run's static path stopped and a transient carried it on, as the tables print it."""
+    return ", ".join(f"{strain:.3f}" for strain in shape.snaps) or "none"
+
+
+def basic_row(case: tuple[str, float, float]) -> list[str]:
+    precursor, strain, width = case
+    start = time.perf_counter()
+    reached, fe_shape = reach(precursor, strain, width)
+    compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
+    # A run to a lower strain takes other steps, and may stop short of it too: then 0.05 lower.
+    while fe_shape is None and compared > 0:
+        fe_shape = reach(precursor, compared, width)[1]
+        compared = compared if fe_shape is not None else compared - 0.05
+    cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
+    if fe_shape is None:
+        return cells + ["-"] * 6
+    shapes = {model: fe_shape if model == "fe" else
+              forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
+              for model in MODELS}
+    forces = " / ".join(f"{shapes[m].predicted.force:.3f}" for m in MODELS[1:])
+    rises = " / ".join(f"{np.max(np.abs(shapes[m].predicted.rises)):.2f}" for m in MODELS)
+    gauss = " / ".join(f"{shapes[m].curvature.normalized_centre_gaussian:+.3f}" for m in MODELS)
+    lowest = " / ".join(f"{shapes[m].predicted.vertices[:, 2].min():.2f}" for m in MODELS)
+    fe_length = float(np.ptp(shapes["fe"].predicted.vertices[:, 0]))
+    near = from_fe({m: shapes[m].predicted for m in MODELS}, fe_length)
+    row = cells + [snapped(fe_shape.predicted), forces, rises, gauss, lowest, near]
+    print(" | ".join(row), f"({time.perf_counter() - start:.0f} s)", flush=True)  # noqa: T201
+    return row
 
 
 def distance(made, model: str):  # noqa: ANN001, ANN201 - a Design; (str, float, Predicted)
@@ -131,62 +137,70 @@ def distance(made, model: str):  # noqa: ANN001, ANN201 - a Design; (str, float,
             f"{100 * worst / d.length:.1f})" + (f", {off} ribbons off their branch" if off else "")), seconds, predicted
 
 
-def design_rows() -> tuple[list[list[str]], list[str]]:
-    rows, times = [], []
-    for name in TARGETS:
-        for method in METHODS:
-            made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
-            cells, seconds, shapes = [name, method, f"{made.eps_re:.3f}"], {}, {}
-            for model in MODELS:
-                start = time.perf_counter()
-                try:
-                    text, seconds[model], shapes[model] = distance(made, model)
-                except InfeasibleError as error:
-                    text, seconds[model] = f"no shape: {error}", time.perf_counter() - start
-                cells.append(text)
-            rows.append(cells + [from_fe(shapes, made.target.length) if "fe" in shapes else "-"])
-            given_up = "" if cells[-1].startswith(tuple("0123456789")) else " (to give up)"
-            times.append(f"{name} {method}: fe {seconds['fe']:.0f} s{given_up}, mechanics {seconds['mechanics']:.2f} s, "
-                         f"{seconds['fe'] / seconds['mechanics']:.0f}x")
-            print(" | ".join(cells), f"({times[-1]})", flush=True)  # noqa: T201
-    return rows, times
+def design_row(case: tuple[str, str]) -> tuple[list[str], str]:
+    name, method = case
+    made = design(ROOT / "targets" / f"{name}.stl", method=method, check=False)
+    cells, seconds, shapes = [name, method, f"{made.eps_re:.3f}"], {}, {}
+    for model in MODELS:
+        start = time.perf_counter()
+        try:
+            text, seconds[model], shapes[model] = distance(made, model)
+        except InfeasibleError as error:
+            text, seconds[model] = f"no shape: {error}", time.perf_counter() - start
+        cells.append(text)
+    if "fe" in shapes and len(shapes["fe"].snaps):
+        cells[-1] += f"; snaps at {snapped(shapes['fe'])}"
+    row = cells + [from_fe(shapes, made.target.length) if "fe" in shapes else "-"]
+    given_up = "" if cells[-1].startswith(tuple("0123456789")) else " (to give up)"
+    times = (f"{name} {method}: fe {seconds['fe']:.0f} s{given_up}, mechanics {seconds['mechanics']:.2f} s, "
+             f"{seconds['fe'] / seconds['mechanics']:.0f}x")
+    print(" | ".join(cells), f"({times})", flush=True)  # noqa: T201
+    return row, times
 
 
-def mesh_rows() -> list[list[str]]:
-    rows = []
-    for name in MESHED:
-        made = design(ROOT / "targets" / f"{name}.stl", method="eq4", check=False)
-        pattern = made.pattern
-        boundary = pattern.boundary
-        clamps = default_tabs(boundary, pattern.boundary_width)
-        ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
-        target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
-        meshes = (fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS)
-        for element, segments in meshes:
-            start = time.perf_counter()
-            cells = [name, f"{element:g}", f"{segments}"]
-            try:
-                run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
-                                        segments=segments)
-            except InfeasibleError as error:
-                rows.append(cells + [f"no shape: {error}"] + ["-"] * 4 + [f"{time.perf_counter() - start:.0f}"])
-                continue
-            seconds = time.perf_counter() - start
-            shape = run.predicted
-            on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
-            d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
-            against, higher = shape.off_branch()
-            rows.append(cells + [f"{run.nodes}", f"{shape.force:.4f}", f"{np.max(np.abs(shape.rises)):.3f}",
-                                 f"{100 * d.to_predicted_rms / d.length:.2f}", f"{len(against)} / {len(higher)}",
-                                 f"{seconds:.0f}"])
-            print(" | ".join(rows[-1]), flush=True)  # noqa: T201
-    return rows
+def mesh_row(case: tuple[str, float, int]) -> list[str]:
+    name, element, segments = case
+    made = design(ROOT / "targets" / f"{name}.stl", method="eq4", check=False)
+    pattern = made.pattern
+    boundary = pattern.boundary
+    clamps = default_tabs(boundary, pattern.boundary_width)
+    ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
+    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
+    start = time.perf_counter()
+    cells = [name, f"{element:g}", f"{segments}"]
+    try:
+        run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
+                                segments=segments)
+    except InfeasibleError as error:
+        return cells + [f"no shape: {error}"] + ["-"] * 5 + [f"{time.perf_counter() - start:.0f}"]
+    seconds = time.perf_counter() - start
+    shape = run.predicted
+    on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
+    d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
+    against, higher = shape.off_branch()
+    row = cells + [f"{run.nodes}", f"{shape.force:.4f}", f"{np.max(np.abs(shape.rises)):.3f}",
+                   f"{100 * d.to_predicted_rms / d.length:.2f}", f"{len(against)} / {len(higher)}",
+                   snapped(shape), f"{seconds:.0f}"]
+    print(" | ".join(row), flush=True)  # noqa: T201
+    return row
+
+
+def run(job: tuple[str, tuple]):  # noqa: ANN201 - what the job's function returns
+    """One row's job (for the processes' pool): ``(kind, case)``."""
+    kind, case = job
+    return {"basic": basic_row, "design": design_row, "mesh": mesh_row}[kind](case)
 
 
 def main() -> None:
-    basic = basic_rows()
-    designs, times = design_rows()
-    mesh = mesh_rows()
+    jobs = ([("basic", case) for case in BASIC] + [("design", (name, method)) for name in TARGETS for method in METHODS]
+            + [("mesh", (name, element, segments)) for name in MESHED for element, segments in
+               ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS))])
+    with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
+        done = dict(zip(jobs, pool.map(run, jobs, chunksize=1), strict=True))
+    basic = [done[job] for job in jobs if job[0] == "basic"]
+    designs, times = zip(*(done[job] for job in jobs if job[0] == "design"), strict=True)
+    designs = list(designs)
+    mesh = [done[job] for job in jobs if job[0] == "mesh"]
     lines = [
         "The paper's basic precursors. Each figure is given affine / mechanics / fe (the force: "
         "mechanics / fe, N); K at C as K a^2; the lowest point of the sheet below its clamps (mm). "
@@ -195,8 +209,8 @@ def main() -> None:
         "The last column: how far the affine / the mechanics model's shape is from the fe shape "
         "(RMS of the distances both ways, % of the fe shape's length):",
         "",
-        *table(["precursor", "paper's strain", "fe reaches", "compared at", "force (N)", "largest rise (mm)",
-                "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
+        *table(["precursor", "paper's strain", "fe reaches", "compared at", "fe snaps at", "force (N)",
+                "largest rise (mm)", "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
         "",
         "The shipped designs: target -> shape RMS (shape -> target RMS; the largest of both ways), "
         "% of the target's length; the last column: how far the affine / the mechanics model's shape "
@@ -214,7 +228,7 @@ def main() -> None:
         "buckled ribbons gone to the other side than seeded / not in their first mode):",
         "",
         *table(["design", "element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)",
-                "off their branch", "seconds"], mesh),
+                "off their branch", "snaps at", "seconds"], mesh),
         "",
         "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
         "",

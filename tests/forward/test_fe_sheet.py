@@ -27,8 +27,24 @@ from kiri_inverse.cli import main
 from kiri_inverse.errors import InfeasibleError
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.design import forward_design
+from kiri_inverse.io.report import path_line
 
 from ..conftest import ROOT
+
+
+def _circle(eps: float, **options) -> fe_sheet.Simulation:
+    """The paper's 60 mm circle (1.5 mm ribbons, PET) pulled to ``eps`` by the fe model."""
+    from kiri_inverse.defaults import BOUNDARY_WIDTH, RIBBON_WIDTH
+    from kiri_inverse.fabrication import material
+    from kiri_inverse.fabrication.pattern import make_pattern
+    from kiri_inverse.fabrication.ribbons import Ribbons
+    from kiri_inverse.fabrication.sheet import default_tabs
+    from kiri_inverse.forward.primitives import precursor_outline
+
+    pattern = make_pattern(precursor_outline("circle:60"), RIBBON_WIDTH, BOUNDARY_WIDTH)
+    ribbons = Ribbons(material.material(), RIBBON_WIDTH, BOUNDARY_WIDTH)
+    clamps = default_tabs(pattern.boundary, BOUNDARY_WIDTH)
+    return fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, **options)
 
 
 @pytest.mark.slow
@@ -60,11 +76,13 @@ def test_a_design_with_round_ends_is_held_and_pops_up() -> None:
 
 
 def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypatch) -> None:
-    """Newton held to one iteration cannot follow the path: the run says so, with the
-    strain it reached, exits 4 and writes nothing."""
+    """Newton held to one iteration cannot follow the path, and no transient bridge
+    settles: the run says so, with the strain it reached, exits 4 and writes nothing."""
     monkeypatch.setattr(fe_sheet, "SHEET_ITERATIONS", 1)
     monkeypatch.setattr(fe_sheet, "HALVINGS", 0)
-    with pytest.raises(InfeasibleError, match=r"did not converge past strain \S+ \(asked 0\.1\)") as refused:
+    monkeypatch.setattr(fe_sheet._SheetModel, "bridge", lambda model, travel: False)
+    with pytest.raises(InfeasibleError, match=r"did not converge past strain \S+ \(asked 0\.1; carried past 0 stops"
+                       ) as refused:
         forward_design("circle:60", 0.1, model="fe")
     assert float(str(refused.value).split("past strain ")[1].split()[0]) < 1e-3
     out = tmp_path / "circle.ply"
@@ -72,3 +90,60 @@ def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypat
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "did not converge past strain" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def _bridged_once_at(strain: float, monkeypatch) -> list:  # -> the bridges' ends (strain, force)
+    """Make the static path stop once where the grip passes ``strain`` (every step from
+    there fails until a transient bridge has run), as at a stop of a real run."""
+    pull, bridge = fe_sheet._SheetModel.pull, fe_sheet._SheetModel.bridge
+    ends = []
+
+    def stopping_pull(model, increment):  # noqa: ANN001
+        span = 60.0
+        if not ends and model.ops.nodeDisp(model.grip, 1) >= strain * span:
+            return False
+        return pull(model, increment)
+
+    def recorded_bridge(model, travel):  # noqa: ANN001
+        settled = bridge(model, travel)
+        ends.append((model.ops.nodeDisp(model.grip, 1) / 60.0, model.force()))
+        return settled
+
+    monkeypatch.setattr(fe_sheet._SheetModel, "pull", stopping_pull)
+    monkeypatch.setattr(fe_sheet._SheetModel, "bridge", recorded_bridge)
+    return ends
+
+
+@pytest.mark.slow
+def test_a_transient_bridge_ends_at_rest_on_the_static_path(monkeypatch) -> None:
+    """Where the static path could have gone on, a bridge carries the sheet to the static
+    path's own equilibrium: its end's force (the clamps' reaction) is the static path's at
+    that strain within 0.1 %, and the run then ends where the static run ends (force and
+    shape). A bridge that read the grip's own reaction (the grip has no element: 0) or one
+    that stopped while the sheet still moved (inertia and damping in the reaction) would
+    be off; so would one that moved the grip by other than the travel asked."""
+    static = _circle(0.02, bridges=0)
+    ends = _bridged_once_at(0.01, monkeypatch)
+    bridged = _circle(0.02)
+    assert len(ends) == 1 and bridged.bridged.size == 1
+    strain, force = ends[0]
+    nominal = 0.02 / fe_sheet.STEPS
+    assert strain - bridged.bridged[0] == pytest.approx(fe_sheet.BRIDGE_TRAVEL * nominal, rel=1e-6)
+    assert force == pytest.approx(np.interp(strain, static.strains, static.forces), rel=1e-3)
+    assert bridged.predicted.force == pytest.approx(static.predicted.force, rel=1e-5)
+    assert np.max(np.abs(bridged.predicted.ribbons - static.predicted.ribbons)) < 1e-4 * static.predicted.rises.max()
+    # The shape and its summary say where the sheet was carried on.
+    assert np.array_equal(bridged.predicted.snaps, bridged.bridged) and not len(static.predicted.snaps)
+    assert f"stopped at strain {bridged.bridged[0]:.4f} and a damped transient" in path_line(bridged.predicted)
+    assert path_line(static.predicted) == "path        followed statically to strain 0.0200"
+
+
+@pytest.mark.slow
+def test_a_transient_bridge_carries_the_circle_past_the_static_paths_stop() -> None:
+    """The paper's circle on the way to 0.30: its static path stops at 0.1798 (the sway of
+    its tallest arches, docs/DEVELOPMENT.md); one bridge carries it on, and the static path
+    goes on past 0.2 before it stops again. A bridge that left the sheet where it stopped
+    (its own travel, a quarter step, ends at 0.1817) would stop there again."""
+    with pytest.raises(InfeasibleError, match="carried past 1 stops by a damped transient") as stopped:
+        _circle(0.30, bridges=1)
+    assert float(str(stopped.value).split("past strain ")[1].split()[0]) > 0.2

@@ -109,10 +109,11 @@ def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
 
 
 @pytest.mark.slow
-def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_can_solve():
-    # Two starts under the fe model: the vase's isometric precursor (weights 0), whose fe
-    # simulation does not converge, and a tuned one whose simulation does (weights from a
-    # search under the mechanics model). So the search starts from the second, having
+def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_can_solve(monkeypatch):
+    # Two starts under the fe model, its static path only (no transient bridge settles):
+    # the vase's isometric precursor (weights 0), whose fe simulation then does not
+    # converge, and a tuned one whose simulation does (weights from a search under the
+    # mechanics model). So the search starts from the second, having
     # solved both (one that took the first would have failed, one that skipped it would
     # count 1 evaluation): its start's distance is the fe shape's of that precursor, not
     # the mechanics model's (a model not passed down to the evaluations would give that).
@@ -120,6 +121,7 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_
     import kiri_inverse as ki
     from kiri_inverse.core.geometry import sample_surface
     from kiri_inverse.defaults import TUNE_SAMPLES, TUNE_SEED
+    from kiri_inverse.forward import fe_sheet
     from kiri_inverse.forward.distance import Surface
     from kiri_inverse.inverse.isometric import measure_stations
     from kiri_inverse.inverse.tuned import map_tuned, tuned_distance
@@ -133,6 +135,7 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_
     min_cut = Rules().min_cut  # the design's own cut pattern (with min_cut 0 the fe run stops short)
     ribbons = Ribbons(PET, 1.5, 1.5)
     converging = np.array([-0.018, 0.0872, 0.0451, 0.0142, -0.0816])
+    monkeypatch.setattr(fe_sheet._SheetModel, "bridge", lambda model, travel: False)
     tuned = map_tuned(target, ribbons, min_cut, evaluations=2, stations=stations, model="fe",
                       start=[np.zeros(5), converging])
     assert tuned.model == "fe" and tuned.evaluations == 2 and tuned.distance <= tuned.start_distance

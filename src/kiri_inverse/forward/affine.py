@@ -74,6 +74,10 @@ class Predicted:
         has no energy.
     pops : (q,) float or None
         The side each ribbon pops to: +1 up, -1 down (None: all up).
+    snaps : (b,) float or None
+        The fe model's strains where its static path stopped and a damped transient
+        carried the sheet on to a new equilibrium (where the sheet snaps); None in the
+        models that follow no path.
     """
 
     vertices: Array
@@ -90,6 +94,7 @@ class Predicted:
     moduli: Array
     force: float | None = None
     pops: Array | None = None
+    snaps: Array | None = None
 
     @property
     def buckled(self) -> npt.NDArray[np.bool_]:

@@ -9,8 +9,13 @@ edge to the other (the cut's length), joined to the centre line by an element
 low-x end held, at the other tied rigidly to one grip node that moves along x only. Each
 ribbon starts from a half-sine out of the plane on the side it should pop to. The grip's
 travel is followed by displacement control (Newton from the tangent's prediction, the
-step doubled while it converges, halved when it does not); a run that does not reach the
-strain asked raises, with the strain it reached, and gives no shape.
+step doubled while it converges, halved when it does not). Where a step does not converge
+however it is halved (the static path stops: a limit point or a branch the sheet leaves),
+a damped transient carries it on (:meth:`_SheetModel.bridge`: the grip moved a little
+farther and held, every node given a mass and damped, until the sheet is at rest) and the
+static path resumes from there; the strains where that happened are the shape's
+``snaps``. A run that does not reach the strain asked raises, with the strain it reached,
+and gives no shape.
 
 Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference): it stops
 short of the paper's strains (the README's table says where); where the paper's circle
@@ -43,14 +48,27 @@ STEPS, ELEMENT, SEGMENTS = 40, 2.0, 8
 #: Newton's iterations at a step: more let it wander to another branch of the path (at 40
 #: a step of the paper's circle at strain 0.055 landed where the grip's force is 18 % lower).
 SHEET_ITERATIONS = 20
-#: How many times a step may be halved before the run gives up.
+#: How many times a step may be halved before the static path stops there.
 HALVINGS = 10
+#: The damped transient bridge where the static path stops (:meth:`_SheetModel.bridge`):
+#: how many a run may take, the grip's travel in one (a share of the nominal step) and
+#: over how long (s), every node's mass on each degree of freedom (N s^2 / mm), the
+#: mass-proportional damping (1 / s), Newmark's gamma and beta (dissipative: the average
+#: acceleration, 0.5 and 0.25, ran away), the first and the longest time step (s), the
+#: largest move of any node (mm) in a longest step that counts as settled, the most time
+#: steps before the bridge gives up, and the static path's first step after it (a share
+#: of the nominal step).
+BRIDGES, BRIDGE_TRAVEL, BRIDGE_RAMP, AFTER_BRIDGE = 8, 0.25, 0.02, 1 / 16
+BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK = 1e-6, 1e3, (0.6, 0.3025)
+BRIDGE_FIRST, BRIDGE_LONGEST, BRIDGE_SETTLED, BRIDGE_STEPS = 1e-3, 64.0, 1e-5, 400
 
 
 class _SheetModel(_Model):
     """The engine's model with a grip node: the tab's clamped nodes tied rigidly to it."""
 
     grip = 0
+    pattern = 1  # the load pattern of the grip's force (its load factor is that force, N)
+    fixed: Sequence[int] = ()  # the clamped nodes at the low-x end
 
     def analysis(self) -> None:
         super().analysis()
@@ -63,6 +81,70 @@ class _SheetModel(_Model):
     def pull(self, increment: float) -> bool:
         """One step of the grip's travel along x (mm) by displacement control."""
         return self.step(increment, (self.grip, 1))
+
+    def pull_force(self, tag: int, force: float) -> None:
+        """Load the grip along x in a new load pattern ``tag`` whose load factor (the
+        grip's force, N) starts at ``force``: the static path's pattern."""
+        ops = self.ops
+        self.pattern = tag
+        ops.timeSeries("Linear", tag)
+        ops.pattern("Plain", tag, tag)
+        ops.load(self.grip, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        ops.setTime(force)  # a static analysis' time is its load factor
+
+    def force(self) -> float:
+        """The grip's force (N): the clamped end's reaction along x."""
+        self.ops.reactions()
+        return -sum(self.ops.nodeReaction(tag, 1) for tag in self.fixed)
+
+    def bridge(self, travel: float) -> bool:
+        """Carry the sheet past a stop of the static path: the grip moved ``travel`` (mm)
+        farther in :data:`BRIDGE_RAMP` s and held, with every node given a mass and
+        damped, until a step of :data:`BRIDGE_LONGEST` s moves no node by
+        :data:`BRIDGE_SETTLED`; then the grip's force pattern again, from the force the
+        clamps hold. False when it does not settle within :data:`BRIDGE_STEPS` steps."""
+        ops = self.ops
+        start = ops.nodeDisp(self.grip, 1)
+        ops.remove("loadPattern", self.pattern)
+        tag = self.pattern + 1
+        ops.setTime(0.0)
+        ops.timeSeries("Path", tag, "-time", 0.0, BRIDGE_RAMP, 1e6, "-values", start, start + travel, start + travel)
+        ops.pattern("Plain", tag, tag)
+        ops.sp(self.grip, 1, 1.0)
+        if self.pattern == 1:  # the first bridge of the run
+            for node in ops.getNodeTags():
+                ops.mass(node, *[BRIDGE_MASS] * 6)
+        ops.rayleigh(BRIDGE_DAMPING, 0.0, 0.0, 0.0)
+        ops.wipeAnalysis()
+        super().analysis()
+        ops.test("NormDispIncr", TOLERANCE, 30)
+        ops.constraints("Lagrange")
+        ops.integrator("Newmark", *BRIDGE_NEWMARK)
+        ops.analysis("Transient")
+        nodes = ops.getNodeTags()
+
+        def displacements() -> Array:
+            return np.array([ops.nodeDisp(node)[:3] for node in nodes])
+
+        before, time, dt, steps, settled = displacements(), 0.0, BRIDGE_FIRST, 0, False
+        while steps < BRIDGE_STEPS and dt > 1e-6 * BRIDGE_FIRST:
+            if ops.analyze(1, dt) != 0:
+                dt /= 2.0
+                continue
+            time, steps = time + dt, steps + 1
+            now = displacements()
+            if time > BRIDGE_RAMP and dt >= BRIDGE_LONGEST and np.abs(now - before).max() < BRIDGE_SETTLED:
+                settled = True
+                break
+            before = now
+            dt = min(2.0 * dt, BRIDGE_LONGEST if time >= BRIDGE_RAMP - 1e-12 else BRIDGE_RAMP - time)
+        force = self.force()
+        ops.remove("loadPattern", tag)
+        ops.rayleigh(0.0, 0.0, 0.0, 0.0)
+        ops.wipeAnalysis()
+        self.pull_force(tag + 1, force)
+        self.analysis()
+        return settled
 
 
 @dataclass(frozen=True)
@@ -83,6 +165,9 @@ class Simulation:
         outermost ribbons' upper roots (mm; negative: the edge is still concave there).
     nodes, elements : int
         The model's size.
+    bridged : (b,) float
+        The strains where the static path stopped and a damped transient carried the
+        sheet on (:meth:`_SheetModel.bridge`); the step after each is the bridge's end.
     """
 
     predicted: Predicted
@@ -92,6 +177,7 @@ class Simulation:
     sags: Array
     nodes: int
     elements: int
+    bridged: Array
 
     def critical_strain(self) -> float:
         """The strain at which the upper edge turns straight (its sag crosses 0), linearly
@@ -208,6 +294,7 @@ def simulate(
     segments: int = SEGMENTS,
     imperfection: float = FE_SHEET_IMPERFECTION,
     samples: int = RIBBON_SAMPLES,
+    bridges: int = BRIDGES,
 ) -> Simulation:
     """Pull the sheet as cut to strain ``eps`` and return its shape and path.
 
@@ -233,6 +320,10 @@ def simulate(
         Elements along each ribbon's free part.
     imperfection : float
         The ribbons' initial half-sine, a share of their lengths.
+    bridges : int
+        How many times the run may bridge a stop of the static path (a step that does
+        not converge when halved :data:`HALVINGS` times) by a damped transient
+        (:meth:`_SheetModel.bridge`); 0: the static path only.
 
     Raises
     ------
@@ -262,13 +353,12 @@ def simulate(
     fixed_end, pulled_end = sorted(held, key=lambda tags: ops.nodeCoord(tags[0], 1))
     for tag in fixed_end:
         ops.fix(tag, 1, 1, 1, 1, 1, 1)
+    model.fixed = fixed_end
     model.grip = model.node(np.mean([ops.nodeCoord(tag) for tag in pulled_end], axis=0))
     ops.fix(model.grip, 0, 1, 1, 1, 1, 1)
     for tag in pulled_end:
         ops.rigidLink("beam", model.grip, tag)
-    ops.timeSeries("Linear", 1)
-    ops.pattern("Plain", 1, 1)
-    ops.load(model.grip, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the load factor is the grip's force (N)
+    model.pull_force(1, 0.0)
     model.analysis()
 
     centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
@@ -278,26 +368,31 @@ def simulate(
     # As for one ribbon (pinned_ribbon), the first step small against the imperfection's bow.
     shortest = float(np.min(layout.lengths))
     increment = min(nominal, np.pi**2 * (imperfection * shortest) ** 2 / shortest)
-    reached = 0.0
+    reached, bridged = 0.0, []
     while travel - reached > 1e-9 * travel:
         if model.pull(min(increment, travel - reached)):
             increment = min(2.0 * increment, nominal)
         elif increment > nominal / 2**HALVINGS:
             increment /= 2.0
             continue
+        elif len(bridged) < bridges and model.bridge(min(BRIDGE_TRAVEL * nominal, travel - reached)):
+            bridged.append(reached / span)
+            increment = AFTER_BRIDGE * nominal
         else:
             ops.wipe()
+            tried = f"; carried past {len(bridged)} stops by a damped transient, not past this one" if bridges else ""
             raise InfeasibleError(f"the finite-element simulation did not converge past strain {reached / span:.4g}"
-                                  f" (asked {eps:.4g})")
+                                  f" (asked {eps:.4g}{tried})")
         reached = ops.nodeDisp(model.grip, 1)
         strains.append(reached / span)
-        forces.append(float(ops.getLoadFactor(1)))
+        forces.append(float(ops.getLoadFactor(model.pattern)))
         rises, _ = _rises(model, layout)
         flat.append(rises < FLAT_RISE * layout.lengths)
         sags.append(_sag(model, layout))
-    predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre)
+    predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre, bridged)
     simulation = Simulation(predicted=predicted, strains=np.array(strains), forces=np.array(forces),
-                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements)
+                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements,
+                            bridged=np.array(bridged))
     ops.wipe()
     return simulation
 
@@ -327,7 +422,7 @@ def _sag(model: _Model, layout: _Layout) -> float:
 
 
 def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, force: float, pop: Array,
-               samples: int, x_low: float, centre: Array) -> Predicted:
+               samples: int, x_low: float, centre: Array, bridged: Sequence[float]) -> Predicted:
     """The deformed sheet as the models' surface: each ribbon from the outline through its
     roots and its free part to the outline again, resampled to ``samples`` points."""
     ring = np.array([model.position(tag) for tag in layout.ring])
@@ -358,7 +453,7 @@ def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, forc
         vertices=vertices, faces=faces, stations=layout.stations - centre[0], lengths=layout.lengths,
         rises=side * rises, tilts=np.arctan2(np.abs(offsets[:, 2]), offsets[:, 0]), backbone=middle,
         ribbons=rows_array, k=float(np.mean(k)), r=float(np.mean(np.minimum(ratios, 1.0))), eps=float(eps),
-        moduli=k, force=float(force), pops=pop,
+        moduli=k, force=float(force), pops=pop, snaps=np.array(bridged, dtype=float),
     )
 
 

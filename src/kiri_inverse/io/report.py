@@ -140,8 +140,17 @@ def design_summary(design: Design) -> str:
             f"{c.backbone_max:.3f} mm"
         )
     if design.model == "fe" and design.predicted is not None:
-        lines.append(branch_line(design.predicted))
+        lines += [branch_line(design.predicted), path_line(design.predicted)]
     return "\n".join(lines)
+
+
+def path_line(predicted: Predicted) -> str:
+    """The summary's line on the fe model's path: followed statically all the way, or
+    carried on past stops by a damped transient (where the sheet snaps)."""
+    if predicted.snaps is None or not len(predicted.snaps):
+        return f"path        followed statically to strain {predicted.eps:.4f}"
+    return (f"path        the static path stopped at strain {', '.join(f'{s:.4f}' for s in predicted.snaps)} and a "
+            "damped transient carried the sheet on each time (it snaps there)")
 
 
 def branch_line(predicted: Predicted) -> str:
@@ -170,6 +179,7 @@ def forward_report(result: ForwardDesign) -> dict[str, Any]:
         "ribbon_k": result.predicted.moduli.tolist(),
         "force_n": result.predicted.force,
         "n_ribbons": len(result.predicted.stations),
+        "snaps_at": None if result.predicted.snaps is None else result.predicted.snaps.tolist(),
         "off_branch": dict(zip(("against_seed", "higher_mode"),
                                (result.predicted.stations[picked].tolist() for picked in result.predicted.off_branch()))),
         "precursor_size_mm": np.ptp(result.boundary, axis=0).tolist(),
@@ -200,7 +210,7 @@ def forward_summary(result: ForwardDesign) -> str:
         *([f"bending     peak strain {100 * b.worst:.2f} % (a {b.worst_length:.1f} mm ribbon), {100 * b.widest:.2f} % "
            f"in the longest; allowable {100 * b.allowable:.2f} %" + ("  ** EXCEEDED **" if b.exceeded else "")]
           if (b := result.ribbon_strain) is not None else []),
-        *([branch_line(result.predicted)] if result.model == "fe" else []),
+        *([branch_line(result.predicted), path_line(result.predicted)] if result.model == "fe" else []),
     ])
 
 
