@@ -9,8 +9,9 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    finite-element run reaches, and at the paper's strain, or where the run stops short
    of it at the largest multiple of 0.05 it reaches, each model's grip force, largest
    rise, K at C and the sheet's lowest point (a run to a lower strain takes other steps
-   and may stop short of it as well: then at 0.05 lower again); and how far the affine and the mechanics
-   models' shapes are from the fe shape.
+   and may stop short of it as well: then at 0.05 lower again); where that run's static path
+   stopped and a damped transient carried it on (its snaps); and how far the affine and the
+   mechanics models' shapes are from the fe shape.
 2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
    each model's shape to the target (target -> shape RMS, shape -> target RMS, and the
    largest of the two ways), as a share of the target's length; and, where the fe run
@@ -20,7 +21,8 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
-Takes about 40 minutes (one process).
+The rows run in two processes at once; it takes about 85 minutes on two cores (the runs
+whose transient bridges do not come to rest take most of it).
 """
 
 from __future__ import annotations
