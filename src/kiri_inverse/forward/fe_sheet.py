@@ -54,13 +54,13 @@ HALVINGS = 10
 #: how many a run may take, the grip's travel in one (a share of the nominal step) and
 #: over how long (s), every node's mass on each degree of freedom (N s^2 / mm), the
 #: mass-proportional damping (1 / s), Newmark's gamma and beta (dissipative: the average
-#: acceleration, 0.5 and 0.25, ran away), the first and the longest time step (s), the
-#: largest move of any node (mm) in a longest step that counts as settled, the most time
-#: steps before the bridge gives up, and the static path's first step after it (a share
-#: of the nominal step).
+#: acceleration, 0.5 and 0.25, ran away), Newton's iterations at a time step, the first,
+#: the shortest and the longest time step (s), the largest move of any node (mm) in a
+#: longest step that counts as settled, the most time steps before the bridge gives up,
+#: and the static path's first step after it (a share of the nominal step).
 BRIDGES, BRIDGE_TRAVEL, BRIDGE_RAMP, AFTER_BRIDGE = 8, 0.25, 0.02, 1 / 16
-BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK = 1e-6, 1e3, (0.6, 0.3025)
-BRIDGE_FIRST, BRIDGE_LONGEST, BRIDGE_SETTLED, BRIDGE_STEPS = 1e-3, 64.0, 1e-5, 400
+BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK, BRIDGE_ITERATIONS = 1e-6, 1e3, (0.6, 0.3025), 30
+BRIDGE_FIRST, BRIDGE_SHORTEST, BRIDGE_LONGEST, BRIDGE_SETTLED, BRIDGE_STEPS = 1e-3, 1e-9, 64.0, 1e-5, 400
 
 
 class _SheetModel(_Model):
@@ -116,9 +116,8 @@ class _SheetModel(_Model):
                 ops.mass(node, *[BRIDGE_MASS] * 6)
         ops.rayleigh(BRIDGE_DAMPING, 0.0, 0.0, 0.0)
         ops.wipeAnalysis()
-        super().analysis()
-        ops.test("NormDispIncr", TOLERANCE, 30)
-        ops.constraints("Lagrange")
+        self.analysis()
+        ops.test("NormDispIncr", TOLERANCE, BRIDGE_ITERATIONS)
         ops.integrator("Newmark", *BRIDGE_NEWMARK)
         ops.analysis("Transient")
         nodes = ops.getNodeTags()
@@ -127,7 +126,7 @@ class _SheetModel(_Model):
             return np.array([ops.nodeDisp(node)[:3] for node in nodes])
 
         before, time, dt, steps, settled = displacements(), 0.0, BRIDGE_FIRST, 0, False
-        while steps < BRIDGE_STEPS and dt > 1e-6 * BRIDGE_FIRST:
+        while steps < BRIDGE_STEPS and dt >= BRIDGE_SHORTEST:
             if ops.analyze(1, dt) != 0:
                 dt /= 2.0
                 continue
