@@ -99,14 +99,13 @@ def _bridged_once_at(strain: float, monkeypatch) -> list:  # -> the bridges' end
     ends = []
 
     def stopping_pull(model, increment):  # noqa: ANN001
-        span = 60.0
-        if not ends and model.ops.nodeDisp(model.grip, 1) >= strain * span:
+        if not ends and model.ops.nodeDisp(model.grip, 1) >= strain * 60.0:  # the circle's span (mm)
             return False
         return pull(model, increment)
 
     def recorded_bridge(model, travel):  # noqa: ANN001
         settled = bridge(model, travel)
-        ends.append((model.ops.nodeDisp(model.grip, 1) / 60.0, model.force()))
+        ends.append((model.ops.nodeDisp(model.grip, 1) / 60.0, model.force()))  # (strain, N)
         return settled
 
     monkeypatch.setattr(fe_sheet._SheetModel, "pull", stopping_pull)

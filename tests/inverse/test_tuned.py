@@ -110,7 +110,8 @@ def test_a_time_limit_stops_the_tuning_with_the_best_precursor_found_so_far():
 
 @pytest.mark.slow
 def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_can_solve(monkeypatch):
-    # Two starts under the fe model, its static path only (no transient bridge settles):
+    # Two starts under the fe model, its static path only (no transient bridge settles;
+    # with the bridges the first converges too, 4.61 % from the target):
     # the vase's isometric precursor (weights 0), whose fe simulation then does not
     # converge, and a tuned one whose simulation does (weights from a search under the
     # mechanics model). So the search starts from the second, having
