@@ -124,16 +124,17 @@ def test_a_transient_bridge_ends_at_rest_on_the_static_path(monkeypatch) -> None
     static = _circle(0.02, bridges=0)
     ends = _bridged_once_at(0.01, monkeypatch)
     bridged = _circle(0.02)
-    assert len(ends) == 1 and bridged.bridged.size == 1
+    snaps = bridged.predicted.snaps
+    assert len(ends) == 1 and snaps.size == 1
     strain, force = ends[0]
     nominal = 0.02 / fe_sheet.STEPS
-    assert strain - bridged.bridged[0] == pytest.approx(fe_sheet.BRIDGE_TRAVEL * nominal, rel=1e-6)
+    assert strain - snaps[0] == pytest.approx(fe_sheet.BRIDGE_TRAVEL * nominal, rel=1e-6)
     assert force == pytest.approx(np.interp(strain, static.strains, static.forces), rel=1e-3)
     assert bridged.predicted.force == pytest.approx(static.predicted.force, rel=1e-5)
     assert np.max(np.abs(bridged.predicted.ribbons - static.predicted.ribbons)) < 1e-4 * static.predicted.rises.max()
     # The shape and its summary say where the sheet was carried on.
-    assert np.array_equal(bridged.predicted.snaps, bridged.bridged) and not len(static.predicted.snaps)
-    assert f"stopped at strain {bridged.bridged[0]:.4f} and a damped transient" in path_line(bridged.predicted)
+    assert not len(static.predicted.snaps)
+    assert f"stopped at strain {snaps[0]:.4f} and a damped transient" in path_line(bridged.predicted)
     assert path_line(static.predicted) == "path        followed statically to strain 0.0200"
 
 

@@ -111,8 +111,9 @@ class _SheetModel(_Model):
         ops.timeSeries("Path", tag, "-time", 0.0, BRIDGE_RAMP, 1e6, "-values", start, start + travel, start + travel)
         ops.pattern("Plain", tag, tag)
         ops.sp(self.grip, 1, 1.0)
+        nodes = ops.getNodeTags()
         if self.pattern == 1:  # the first bridge of the run
-            for node in ops.getNodeTags():
+            for node in nodes:
                 ops.mass(node, *[BRIDGE_MASS] * 6)
         ops.rayleigh(BRIDGE_DAMPING, 0.0, 0.0, 0.0)
         ops.wipeAnalysis()
@@ -120,7 +121,6 @@ class _SheetModel(_Model):
         ops.test("NormDispIncr", TOLERANCE, BRIDGE_ITERATIONS)
         ops.integrator("Newmark", *BRIDGE_NEWMARK)
         ops.analysis("Transient")
-        nodes = ops.getNodeTags()
 
         def displacements() -> Array:
             return np.array([ops.nodeDisp(node)[:3] for node in nodes])
@@ -164,9 +164,10 @@ class Simulation:
         outermost ribbons' upper roots (mm; negative: the edge is still concave there).
     nodes, elements : int
         The model's size.
-    bridged : (b,) float
-        The strains where the static path stopped and a damped transient carried the
-        sheet on (:meth:`_SheetModel.bridge`); the step after each is the bridge's end.
+
+    The strains where the static path stopped and a damped transient carried the sheet on
+    (:meth:`_SheetModel.bridge`) are ``predicted.snaps``; the step after each is the
+    bridge's end.
     """
 
     predicted: Predicted
@@ -176,7 +177,6 @@ class Simulation:
     sags: Array
     nodes: int
     elements: int
-    bridged: Array
 
     def critical_strain(self) -> float:
         """The strain at which the upper edge turns straight (its sag crosses 0), linearly
@@ -390,8 +390,7 @@ def simulate(
         sags.append(_sag(model, layout))
     predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre, bridged)
     simulation = Simulation(predicted=predicted, strains=np.array(strains), forces=np.array(forces),
-                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements,
-                            bridged=np.array(bridged))
+                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements)
     ops.wipe()
     return simulation
 
