@@ -69,7 +69,9 @@ def test_random_outlines_leave_every_ribbon_free(length, aspect, harmonics, ribb
         pattern = make_pattern(outline, ribbon, boundary, min_cut=1.0)
     except ki.InfeasibleError:  # an outline with no room for cuts: no sheet to test
         assume(False)
-    sheet = make_sheet(pattern, 0.2, Extras(tab_width=tab_width, name="random"))
+    extras = Extras(tab_width=tab_width, name="random")
+    # Laid out for half the strain the sheet takes between its tabs (a rule of its own).
+    sheet = make_sheet(pattern, 0.5 * make_sheet(pattern, 0.0, extras).held_limit, extras)
     assert_every_ribbon_is_free(sheet)
     check_rules(sheet, Rules())
 
@@ -83,3 +85,32 @@ def test_a_tab_that_reaches_into_the_sheet_is_a_design_rule_failure(monkeypatch,
     err = capsys.readouterr().err
     assert "cut ends lie off the precursor or within a tab" in err and "could not buckle" in err
     assert not out.exists()
+
+
+def test_a_tab_holds_a_short_piece_of_a_flat_end():
+    """The square 60 mm (the paper's, to be stretched to 0.65): each tab's neck holds
+    TAB_NECK + 1 boundary widths of its end's centre line (the neck, and half a width each
+    side where it reaches the ribbon), so each side of the mid-line is free over its top
+    edge and two corners' runs of 29.25 - 2.25 mm: straight at (2 x 27) / 60 = 0.9. A tab
+    joined across its 30 mm width would leave 0.45; one holding only what it covers, 0.925."""
+    from kiri_inverse.forward.primitives import rectangle
+
+    b = 1.5
+    pattern = make_pattern(rectangle(60.0, 60.0), 1.5, b)
+    sheet = make_sheet(pattern, 0.65, Extras(name="square"))
+    free = 29.25 - (sheets.TAB_NECK + 1.0) * b / 2.0
+    assert sheet.held_limit == pytest.approx(2.0 * free / 60.0, abs=2e-3)
+    assert any("the tabs leave it a strain of 0.9" in rule for rule in check_rules(sheet, Rules()))
+
+
+def test_tabs_that_leave_too_little_strain_are_a_design_rule_failure():
+    """The circle 60 mm between its tabs turns straight at 0.484 (its outline alone at
+    pi / 2 - 1 = 0.571): laid out for 0.30 it passes, for 0.5 it breaks the rule."""
+    from kiri_inverse.forward.primitives import ellipse
+
+    pattern = make_pattern(ellipse(30.0, 30.0), 1.5, 1.5)
+    check_rules(make_sheet(pattern, 0.3, Extras(name="circle")), Rules())
+    sheet = make_sheet(pattern, 0.5, Extras(name="circle"))
+    assert 0.47 < sheet.held_limit < 0.50
+    with pytest.raises(ki.DesignRuleError, match="the tabs hold so much of the boundary ribbon"):
+        check_rules(sheet, Rules())

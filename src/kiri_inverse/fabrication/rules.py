@@ -10,6 +10,8 @@ Each rule that fails is said with the number that fails it:
   is at least ``min_feature``; a clamp hole fits inside its tab;
 - every cut ends inside the precursor and clear of the grip tabs (on a boundary ribbon,
   where the pattern ends it), so that every ribbon can buckle;
+- the grip tabs leave the boundary ribbon free to take the strain the sheet is laid
+  out for (:attr:`kiri_inverse.fabrication.sheet.Sheet.held_limit` above eps_re);
 - the sheet fits the laser bed ``bed`` (width x height, mm), either way round.
 """
 
@@ -22,7 +24,7 @@ import numpy as np
 from ..defaults import BED, MIN_CUT, MIN_FEATURE
 from ..errors import DesignRuleError
 from ..validate import positive
-from .sheet import Extras, Sheet
+from .sheet import Extras, Sheet, tab_gap
 
 __all__ = ["Rules", "check_rules", "check_sizes", "fits_bed"]
 
@@ -95,7 +97,10 @@ def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
                 f"stop holes of {extras.stop_holes:g} mm leave {edge:.3f} mm of boundary ribbon, below {smallest:g} mm"
             )
     if extras.tabs and extras.clamp_hole:
-        room = min(extras.tab_length, sheet.tab_width) - extras.clamp_hole
+        # The hole is centred tab_length / 2 beyond the sheet's end, in the grip pad that
+        # starts tab_gap beyond it.
+        room = min(extras.tab_length - 2.0 * tab_gap(pattern.boundary_width, extras.tab_length),
+                   sheet.tab_width) - extras.clamp_hole
         if room < 2 * smallest:
             broken.append(
                 f"a clamp hole of {extras.clamp_hole:g} mm does not fit a tab of "
@@ -106,6 +111,9 @@ def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
         broken.append(f"{len(loose)} cut ends lie off the precursor or within a tab "
                       f"(the first at x = {loose[0][0]:.2f}, y = {loose[0][1]:.2f} mm in the DXF): "
                       "those ribbons could not buckle")
+    if extras.tabs and sheet.held_limit <= sheet.strain:
+        broken.append(f"the tabs hold so much of the boundary ribbon that the sheet takes a strain of "
+                      f"{sheet.held_limit:.3f} at most, not {sheet.strain:.3g}")
     width, height = sheet.size
     bed_w, bed_h = rules.bed
     if not fits_bed(width, height, rules):
@@ -115,6 +123,7 @@ def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
     return [
         f"ribbon and boundary widths >= {smallest:g} mm",
         "every cut ends on the sheet, clear of the tabs",
+        *([f"the tabs leave it a strain of {sheet.held_limit:.3f} at most"] if extras.tabs else []),
         f"cuts >= {rules.min_cut:g} mm (shortest {lengths.min():.2f} mm)",
         f"fits the {bed_w:g} x {bed_h:g} mm bed",
     ]

@@ -21,6 +21,7 @@ The bare precursor boundary and the cuts stay those of the :class:`Pattern`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -34,10 +35,17 @@ from ..validate import non_negative, positive
 from .engraving import glyph_paths, measure
 from .pattern import Pattern
 
-__all__ = ["TAB_OVERLAP", "Extras", "Sheet", "Text", "default_tab_width", "default_tabs", "make_sheet", "tab_outlines"]
+__all__ = ["TAB_GAP", "TAB_NECK", "TAB_OVERLAP", "Extras", "Sheet", "Text", "default_tab_width", "default_tabs",
+           "held_by", "held_strain_limit", "make_sheet", "tab_gap", "tab_outlines"]
 
 #: How far a tab reaches into the sheet, as a share of the boundary ribbon's width.
 TAB_OVERLAP = 0.75
+#: A tab's neck, which joins its grip pad to the sheet on the mid-line: its width, and the
+#: gap between the pad and the sheet's end, as shares of the boundary ribbon's width. The
+#: neck holds a short piece of the boundary ribbon, so the rest of it is free to turn
+#: straight: a tab joined across its whole width held 30 mm of a square's end and 16 mm of
+#: a circle's, and left the sheets strain limits of 0.45 and 0.32 instead of 1.0 and 0.57.
+TAB_NECK, TAB_GAP = 2.0, 2.0
 
 Array = npt.NDArray[np.float64]
 
@@ -157,6 +165,17 @@ class Sheet:
         """Lower-left and upper-right corners of the whole drawing, engraving included."""
         return _extents(self.outline, self.texts)
 
+    @property
+    def strain(self) -> float:
+        """The strain the sheet is laid out for (eps_re): the clamps' travel over its length."""
+        return (self.clamp_distance[1] - self.clamp_distance[0]) / float(np.ptp(self.boundary[:, 0]))
+
+    @cached_property
+    def held_limit(self) -> float:
+        """The largest strain the sheet takes between its tabs (:func:`held_strain_limit`;
+        without tabs, where its boundary ribbon's centre line turns straight)."""
+        return held_strain_limit(self.boundary, self.pattern.boundary_width, self.tabs)
+
 
 def default_tab_width(boundary: Array) -> float:
     """A tab's width when none is asked for: 60 % of the sheet's height, at most 30 mm."""
@@ -175,12 +194,14 @@ def tab_outlines(
 ) -> list[Array]:
     """The two grip tabs' outlines ``(n, 2)``, at the low-x end and the high-x end.
 
-    A tab is ``tab_length`` beyond the sheet's end and ``tab_width`` wide, centred on the
-    mid-line ``y = middle``; it reaches into the sheet by :data:`TAB_OVERLAP` of the
-    boundary ribbon's width past where the outline crosses the mid-line, never into the
-    boundary ribbon's inner edge (less a clearance). Where the sheet's end is dented the
-    tab fills the dent outside the boundary ribbon. The finite-element model clamps the
-    boundary ribbon where these lie on it.
+    A tab is a grip pad ``tab_width`` wide, centred on the mid-line ``y = middle``, from
+    :data:`TAB_GAP` boundary widths beyond the sheet's end to ``tab_length`` beyond it,
+    joined to the sheet by a neck :data:`TAB_NECK` boundary widths wide on the mid-line;
+    the neck reaches into the sheet by :data:`TAB_OVERLAP` of the boundary ribbon's width
+    past where the outline crosses the mid-line, never into the boundary ribbon's inner
+    edge (less a clearance). Where the sheet's end is dented the neck fills the dent
+    outside the boundary ribbon. The finite-element model clamps the boundary ribbon
+    where these lie on it: about a neck and a boundary width of it at each end.
     """
     from shapely.geometry import Polygon, box
 
@@ -191,13 +212,62 @@ def tab_outlines(
     along = along if along.size else np.array([x0, x1])
     tabs = []
     for end, direction, on_axis in ((x0, -1.0, along.min()), (x1, 1.0, along.max())):
-        reach = on_axis - direction * TAB_OVERLAP * b
-        low, high = sorted((reach, end + direction * tab_length))
-        tab = box(low, middle - tab_width / 2, high, middle + tab_width / 2).difference(inside)
+        gap = tab_gap(b, tab_length)
+        # The neck runs into the pad's middle, so that the two make one polygon.
+        low, high = sorted((on_axis - direction * TAB_OVERLAP * b, end + direction * 0.5 * (gap + tab_length)))
+        neck = box(low, middle - TAB_NECK * b / 2, high, middle + TAB_NECK * b / 2)
+        low, high = sorted((end + direction * gap, end + direction * tab_length))
+        pad = box(low, middle - tab_width / 2, high, middle + tab_width / 2)
+        tab = neck.union(pad).difference(inside)
         if tab.geom_type != "Polygon":  # the part that holds the grip, beyond the sheet
             tab = max(tab.geoms, key=lambda piece: piece.area)
         tabs.append(np.asarray(tab.exterior.coords)[:-1])
     return tabs
+
+
+def tab_gap(boundary_width: float, tab_length: float) -> float:
+    """How far beyond the sheet's end a tab's grip pad starts (mm): :data:`TAB_GAP`
+    boundary widths, at most half the tab's length."""
+    return min(TAB_GAP * boundary_width, 0.5 * tab_length)
+
+
+def held_by(tab: Array, boundary_width: float):  # a shapely Polygon
+    """Where a grip tab holds the boundary ribbon's centre line: the tab grown by half the
+    ribbon's width (the tab holds every section of the ribbon it reaches; at a pointed end
+    the centre line lies farther in than the tab's overlap with the outline)."""
+    from shapely.geometry import Polygon
+
+    return Polygon(tab).buffer(0.5 * boundary_width)
+
+
+def held_strain_limit(boundary: Array, boundary_width: float, tabs: Sequence[Array], samples: int = 4000) -> float:
+    """The largest strain the sheet takes between its grip tabs: where the boundary
+    ribbon's centre line turns straight between the pieces the tabs hold (:func:`held_by`).
+
+    Each side of the mid-line (y above and below the outline's middle) is free from where
+    one tab lets go of it to where the other takes it; at the limit that free length
+    ``L`` is straight, and the two ends it runs between, ``d`` apart along x in the flat
+    sheet, have moved apart by the strain times the sheet's length ``l``:
+    ``eps = (L - d) / l``, the smaller of the two sides (``samples`` points along the
+    centre line). Held nowhere (no tabs), the centre line's limit is a little below the
+    outline's, the precursor's own (:func:`kiri_inverse.forward.affine.strain_limit`).
+    """
+    from shapely import contains_xy, get_coordinates, line_interpolate_point
+    from shapely.geometry import Polygon
+
+    ring = Polygon(boundary).buffer(-boundary_width / 2.0).exterior
+    step = ring.length / samples
+    points = get_coordinates(line_interpolate_point(ring, np.arange(samples) * step))
+    held = np.zeros(samples, dtype=bool)
+    for tab in tabs:
+        held |= contains_xy(held_by(tab, boundary_width), points[:, 0], points[:, 1])
+    middle = 0.5 * (boundary[:, 1].min() + boundary[:, 1].max())
+    length = float(np.ptp(boundary[:, 0]))
+    limits = []
+    for side in (points[:, 1] > middle, points[:, 1] < middle):
+        free = side & ~held
+        limits.append((free.sum() * step - float(np.ptp(points[free, 0]))) / length)
+    return min(limits)
 
 
 def make_sheet(pattern: Pattern, eps_re: float, extras: Extras | None = None) -> Sheet:
@@ -230,7 +300,8 @@ def make_sheet(pattern: Pattern, eps_re: float, extras: Extras | None = None) ->
     before = free + (extras.tab_length if extras.tabs and extras.clamp_hole else 0.0)
     after = before + eps_re * free
     outline = np.asarray(shape.exterior.coords)[:-1]
-    texts = _engraving(extras, eps_re, (before, after), (x0, x1), middle, tab_width, outline)
+    gap = tab_gap(pattern.boundary_width, extras.tab_length)
+    texts = _engraving(extras, eps_re, (before, after), (x0, x1), middle, tab_width, gap, outline)
     low = _extents(outline, texts)[0]
     hole_array[:, :2] -= low
     return Sheet(
@@ -270,10 +341,12 @@ def _engraving(
     ends: tuple[float, float],
     middle: float,
     tab_width: float,
+    gap: float,
     outline: Array,
 ) -> list[Text]:
     """The instructions: two lines on each tab, running along y, of one height on both
-    tabs and inside each with a margin; without tabs, under the sheet."""
+    tabs and inside each grip pad (``gap`` beyond the sheet's end) with a margin; without
+    tabs, under the sheet."""
     if not extras.engrave:
         return []
     left = [extras.name, f"stretch along X by {100 * eps_re:.1f} %"]
@@ -285,7 +358,7 @@ def _engraving(
         x = float(outline[:, 0].min())
         return [Text(x, top - 1.6 * i * height, height, 0.0, words) for i, words in enumerate(lines)]
     hole = extras.clamp_hole or 0.0
-    reach = extras.tab_length / 2 - hole / 2 if hole else extras.tab_length
+    reach = (extras.tab_length / 2 - hole / 2 if hole else extras.tab_length) - gap
     strip = reach - 2 * ENGRAVE_MARGIN  # across the lines, along x
     span = tab_width - 2 * ENGRAVE_MARGIN  # along the lines, along y
     boxes = {words: measure(words, 1.0) for words in (*left, *right)}
@@ -295,7 +368,7 @@ def _engraving(
     height = min(ENGRAVE_HEIGHT, *(strip / a for a in across), *(span / a for a in along))
     texts = []
     for (end, direction), lines, size in zip(((ends[0], -1.0), (ends[1], 1.0)), (left, right), across, strict=True):
-        near = end + direction * ENGRAVE_MARGIN
+        near = end + direction * (gap + ENGRAVE_MARGIN)
         edge = min(near, near + direction * strip) + 0.5 * (strip - size * height)  # centred across the strip
         for words in lines:
             low, high = boxes[words]
