@@ -141,3 +141,18 @@ def test_off_branch_finds_a_ribbon_against_its_seed_and_one_in_its_second_mode()
     off = dataclasses.replace(shape, pops=pops, ribbons=rows)
     against, higher = off.off_branch()
     assert against.tolist() == [4] and higher.tolist() == [9]
+
+
+def test_a_path_finds_where_the_upper_edge_turns_straight_and_what_is_still_flat():
+    """A sanity check of the path's reading (what the fe model's steps give): a sag of
+    -1 mm at 0.1 and +1 mm at 0.3 crosses 0 half-way, at 0.2; three ribbons flat at the
+    start, one left at 0.1 and none from 0.3. A crossing read from the wrong end of the
+    step, or the flat ribbons of the step after, would be off."""
+    from kiri_inverse.forward.affine import Path
+
+    flat = np.array([[1, 1, 1], [0, 1, 0], [0, 0, 0]], dtype=bool)
+    path = Path(strains=np.array([0.0, 0.1, 0.3]), forces=np.zeros(3), flat=flat, sags=np.array([np.nan, -1.0, 1.0]))
+    assert path.critical_strain() == pytest.approx(0.2)
+    assert [path.flat_at(e) for e in (0.0, 0.05, 0.1, 0.29, 0.3)] == [3, 3, 1, 1, 0]
+    with pytest.raises(InfeasibleError, match="does not turn straight"):
+        Path(strains=path.strains, forces=path.forces, flat=flat, sags=np.array([np.nan, -1.0, -0.5])).critical_strain()

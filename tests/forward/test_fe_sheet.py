@@ -129,13 +129,28 @@ def test_a_transient_bridge_ends_at_rest_on_the_static_path(monkeypatch) -> None
     strain, force = ends[0]
     nominal = 0.02 / fe_sheet.STEPS
     assert strain - snaps[0] == pytest.approx(fe_sheet.BRIDGE_TRAVEL * nominal, rel=1e-6)
-    assert force == pytest.approx(np.interp(strain, static.strains, static.forces), rel=1e-3)
+    assert force == pytest.approx(np.interp(strain, static.predicted.path.strains, static.predicted.path.forces), rel=1e-3)
     assert bridged.predicted.force == pytest.approx(static.predicted.force, rel=1e-5)
     assert np.max(np.abs(bridged.predicted.ribbons - static.predicted.ribbons)) < 1e-4 * static.predicted.rises.max()
     # The shape and its summary say where the sheet was carried on.
     assert not len(static.predicted.snaps)
     assert f"stopped at strain {snaps[0]:.4f} and a damped transient" in path_line(bridged.predicted)
     assert path_line(static.predicted) == "path        followed statically to strain 0.0200"
+
+
+@pytest.mark.slow
+def test_a_bridge_that_ends_the_run_gives_the_clamps_force(monkeypatch) -> None:
+    """A stop one step short of the strain asked, and a bridge that travels a whole step:
+    it carries the sheet to the end, and the shape's force is the clamps' reaction there,
+    the static run's within 0.1 %. Read as the new load pattern's factor, which no step
+    has applied yet, it was 0."""
+    static = _circle(0.02, bridges=0)
+    monkeypatch.setattr(fe_sheet, "BRIDGE_TRAVEL", 1.0)
+    ends = _bridged_once_at(0.02 - 0.02 / fe_sheet.STEPS, monkeypatch)
+    bridged = _circle(0.02)
+    assert len(ends) == 1 and ends[0][0] == pytest.approx(0.02, rel=1e-9)
+    assert bridged.predicted.path.strains[-1] == pytest.approx(0.02, rel=1e-9)
+    assert bridged.predicted.force == pytest.approx(static.predicted.force, rel=1e-3)
 
 
 @pytest.mark.slow
@@ -147,3 +162,18 @@ def test_a_transient_bridge_carries_the_circle_past_the_static_paths_stop() -> N
     with pytest.raises(InfeasibleError, match="carried past 1 stops by a damped transient") as stopped:
         _circle(0.30, bridges=1)
     assert float(str(stopped.value).split("past strain ")[1].split()[0]) > 0.2
+
+
+@pytest.mark.slow
+def test_the_square_reaches_the_papers_strain_with_every_ribbon_buckled_at_once() -> None:
+    """The paper's square 60 mm at 0.65 (its cylinder): the path reaches it with no stop to
+    bridge, every ribbon buckled from the first quarter of the strain on (the 37 ribbons
+    are of one length: they buckle together), and no part of the sheet goes below its
+    clamps. With grip tabs joined to the sheet across their 30 mm width (the
+    boundary ribbon held over 30 mm at each end: free to turn straight only to 0.45) the
+    path locked near 0.42, the grip's force past 7 N."""
+    run = forward_design("rectangle:60x60", 0.65, model="fe").predicted
+    assert not len(run.snaps)
+    assert run.path.strains[-1] == pytest.approx(0.65)
+    assert run.path.flat_at(0.65 / 4) == 0 and run.buckled.all()
+    assert run.vertices[:, 2].min() > -1e-6 and run.force < 1.0

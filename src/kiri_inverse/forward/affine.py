@@ -45,6 +45,41 @@ OUTLINE_POINTS = 1024
 
 
 @dataclass(frozen=True)
+class Path:
+    """The way a model that follows the stretch step by step took to its shape (the fe
+    model's): at each converged step from the flat sheet, the strain, the reaction
+    between the clamps (N), which ribbons are still flat (rise below ``FLAT_RISE`` of their
+    length; ``(n, q)``, in the order of the stations) and the sag of the upper edge's
+    middle below the line between the outermost ribbons' upper roots (mm; negative: that
+    edge is still concave there; nan at the flat start)."""
+
+    strains: Array
+    forces: Array
+    flat: npt.NDArray[np.bool_]
+    sags: Array
+
+    def critical_strain(self) -> float:
+        """The strain at which the upper edge turns straight (its sag crosses 0), linearly
+        interpolated between steps.
+
+        Raises
+        ------
+        InfeasibleError
+            When the sag does not cross 0 along the path.
+        """
+        crossing = np.flatnonzero((self.sags[:-1] < 0.0) & (self.sags[1:] >= 0.0))
+        if not crossing.size:
+            raise InfeasibleError("the upper edge does not turn straight along the path")
+        i = crossing[0]
+        s0, s1 = self.sags[i], self.sags[i + 1]
+        return float(self.strains[i] + (self.strains[i + 1] - self.strains[i]) * -s0 / (s1 - s0))
+
+    def flat_at(self, strain: float) -> int:
+        """How many ribbons are still flat at the last step not past ``strain``."""
+        return int(self.flat[np.searchsorted(self.strains, strain + 1e-12) - 1].sum())
+
+
+@dataclass(frozen=True)
 class Predicted:
     """The predicted 3D shape of a stretched precursor (design frame, mm).
 
@@ -78,6 +113,8 @@ class Predicted:
         The fe model's strains where its static path stopped and a damped transient
         carried the sheet on to a new equilibrium (where the sheet snaps); None in the
         models that follow no path.
+    path : Path or None
+        The fe model's path to the shape; None in the models that follow no path.
     """
 
     vertices: Array
@@ -95,6 +132,7 @@ class Predicted:
     force: float | None = None
     pops: Array | None = None
     snaps: Array | None = None
+    path: Path | None = None
 
     @property
     def buckled(self) -> npt.NDArray[np.bool_]:

@@ -36,7 +36,8 @@ from ..core.geometry import chords
 from ..defaults import FE_SHEET_IMPERFECTION, FLAT_RISE, RIBBON_SAMPLES
 from ..errors import InfeasibleError
 from ..fabrication.ribbons import Ribbons
-from .affine import Predicted, close_ends
+from ..fabrication.sheet import held_by
+from .affine import Path, Predicted, close_ends
 from .fe import TOLERANCE, _Model, section
 
 Array = npt.NDArray[np.float64]
@@ -54,13 +55,20 @@ HALVINGS = 10
 #: how many a run may take, the grip's travel in one (a share of the nominal step) and
 #: over how long (s), every node's mass on each degree of freedom (N s^2 / mm), the
 #: mass-proportional damping (1 / s), Newmark's gamma and beta (dissipative: the average
-#: acceleration, 0.5 and 0.25, ran away), Newton's iterations at a time step, the first,
-#: the shortest and the longest time step (s), the largest move of any node (mm) in a
-#: longest step that counts as settled, the most time steps before the bridge gives up,
-#: and the static path's first step after it (a share of the nominal step).
+#: acceleration, 0.5 and 0.25, ran away), the solution algorithm, its tolerance on the
+#: displacement increment (mm) and its iterations at a time step (Krylov-accelerated
+#: Newton to 1e-6: plain Newton to 1e-8 failed at every other step where the square's
+#: path stopped, and on the circle each step took 10 to 27 iterations; the static path
+#: after a bridge converges to :data:`~kiri_inverse.forward.fe.TOLERANCE` again), the
+#: first, the shortest and the longest time step (s), how much longer the step after one
+#: that converges is (1.5: a doubled step failed every other time), the largest move of
+#: any node (mm) in a longest step that counts as settled, the most time steps before the
+#: bridge gives up, and the static path's first step after it (a share of the nominal step).
 BRIDGES, BRIDGE_TRAVEL, BRIDGE_RAMP, AFTER_BRIDGE = 8, 0.25, 0.02, 1 / 16
-BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK, BRIDGE_ITERATIONS = 1e-6, 1e3, (0.6, 0.3025), 30
-BRIDGE_FIRST, BRIDGE_SHORTEST, BRIDGE_LONGEST, BRIDGE_SETTLED, BRIDGE_STEPS = 1e-3, 1e-9, 64.0, 1e-5, 400
+BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK = 1e-6, 1e3, (0.6, 0.3025)
+BRIDGE_ALGORITHM, BRIDGE_TOLERANCE, BRIDGE_ITERATIONS = ("KrylovNewton",), 1e-6, 30
+BRIDGE_FIRST, BRIDGE_SHORTEST, BRIDGE_LONGEST, BRIDGE_GROWTH = 1e-3, 1e-9, 64.0, 1.5
+BRIDGE_SETTLED, BRIDGE_STEPS = 1e-5, 800
 
 
 class _SheetModel(_Model):
@@ -118,7 +126,8 @@ class _SheetModel(_Model):
         ops.rayleigh(BRIDGE_DAMPING, 0.0, 0.0, 0.0)
         ops.wipeAnalysis()
         self.analysis()
-        ops.test("NormDispIncr", TOLERANCE, BRIDGE_ITERATIONS)
+        ops.test("NormDispIncr", BRIDGE_TOLERANCE, BRIDGE_ITERATIONS)
+        ops.algorithm(*BRIDGE_ALGORITHM)
         ops.integrator("Newmark", *BRIDGE_NEWMARK)
         ops.analysis("Transient")
 
@@ -136,7 +145,7 @@ class _SheetModel(_Model):
                 settled = True
                 break
             before = now
-            dt = min(2.0 * dt, BRIDGE_LONGEST if time >= BRIDGE_RAMP - 1e-12 else BRIDGE_RAMP - time)
+            dt = min(BRIDGE_GROWTH * dt, BRIDGE_LONGEST if time >= BRIDGE_RAMP - 1e-12 else BRIDGE_RAMP - time)
         force = self.force()
         ops.remove("loadPattern", tag)
         ops.rayleigh(0.0, 0.0, 0.0, 0.0)
@@ -153,15 +162,9 @@ class Simulation:
     Attributes
     ----------
     predicted : Predicted
-        The shape at the last strain (design frame), ``force`` the clamps' reaction (N).
-    strains, forces : (n,) float
-        The path: each converged step's strain and reaction between the clamps (N).
-    flat : (n, q) bool
-        At each step, which ribbons are still flat (rise below :data:`FLAT_RISE` of
-        their length), in the order of ``predicted.stations``.
-    sags : (n,) float
-        At each step, how far the upper edge's middle lies below the line between the
-        outermost ribbons' upper roots (mm; negative: the edge is still concave there).
+        The shape at the last strain (design frame), ``force`` the clamps' reaction (N);
+        its ``path`` (:class:`~kiri_inverse.forward.affine.Path`) each converged step's
+        strain, reaction between the clamps, flat ribbons and the upper edge's sag.
     nodes, elements : int
         The model's size.
 
@@ -171,28 +174,8 @@ class Simulation:
     """
 
     predicted: Predicted
-    strains: Array
-    forces: Array
-    flat: npt.NDArray[np.bool_]
-    sags: Array
     nodes: int
     elements: int
-
-    def critical_strain(self) -> float:
-        """The strain at which the upper edge turns straight (its sag crosses 0), linearly
-        interpolated between steps.
-
-        Raises
-        ------
-        InfeasibleError
-            When the sag does not cross 0 along the path.
-        """
-        crossing = np.flatnonzero((self.sags[:-1] < 0.0) & (self.sags[1:] >= 0.0))
-        if not crossing.size:
-            raise InfeasibleError("the upper edge does not turn straight along the simulated path")
-        i = crossing[0]
-        s0, s1 = self.sags[i], self.sags[i + 1]
-        return float(self.strains[i] + (self.strains[i + 1] - self.strains[i]) * -s0 / (s1 - s0))
 
 
 @dataclass(frozen=True)
@@ -206,15 +189,6 @@ class _Layout:
     free: list[tuple[int, int]]  # where each ribbon's free part starts and ends in that list
     lengths: Array  # each ribbon's free (cut) length
     stations: Array
-
-
-def _gripped(tab: Array, boundary_width: float):  # a shapely Polygon
-    """Where a grip tab holds the boundary ribbon's centre line: the tab grown by half the
-    ribbon's width (the tab holds every section of the ribbon it reaches; at a pointed end
-    the centre line lies farther in than the tab's overlap with the outline)."""
-    from shapely.geometry import Polygon
-
-    return Polygon(tab).buffer(0.5 * boundary_width)
 
 
 def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbons: Ribbons, clamps: Sequence[Array],
@@ -244,7 +218,7 @@ def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbons: Ribb
                       for u, lo, hi in zip(stations, low_c, high_c, strict=True)]).reshape(-1, 2)
     # And where the ring enters, crosses the middle of and leaves each grip tab's hold: a
     # round end overlaps its tab by a fraction of the ring's width, less than an element.
-    held = [ring_line.intersection(_gripped(tab, boundary_width)) for tab in clamps]
+    held = [ring_line.intersection(held_by(tab, boundary_width)) for tab in clamps]
     pieces = [piece for part in held for piece in getattr(part, "geoms", [part]) if piece.length > 0]
     ends = [ring_line.project(Point(c)) for piece in pieces
             for c in (piece.coords[0], piece.interpolate(0.5, normalized=True).coords[0], piece.coords[-1])]
@@ -345,7 +319,7 @@ def simulate(
     span = x_high - x_low
     held = []
     for outline in clamps:
-        tab = _gripped(outline, ribbons.boundary_width).buffer(1e-9 * span)
+        tab = held_by(outline, ribbons.boundary_width).buffer(1e-9 * span)
         held.append([tag for tag, p in zip(layout.ring, layout.ring_points, strict=True) if tab.contains(Point(p))])
         if not held[-1]:
             raise InfeasibleError("a grip tab holds no part of the boundary ribbon")
@@ -361,7 +335,7 @@ def simulate(
     model.analysis()
 
     centre = 0.5 * (boundary.min(axis=0) + boundary.max(axis=0))
-    strains, forces, flat, sags = [0.0], [0.0], [np.zeros(len(layout.stations), bool)], [float("nan")]
+    strains, forces, flat, sags = [0.0], [0.0], [np.ones(len(layout.stations), bool)], [float("nan")]
     travel = eps * span
     nominal = travel / steps
     # As for one ribbon (pinned_ribbon), the first step small against the imperfection's bow.
@@ -369,6 +343,7 @@ def simulate(
     increment = min(nominal, np.pi**2 * (imperfection * shortest) ** 2 / shortest)
     reached, bridged = 0.0, []
     while travel - reached > 1e-9 * travel:
+        carried = False
         if model.pull(min(increment, travel - reached)):
             increment = min(2.0 * increment, nominal)
         elif increment > nominal / 2**HALVINGS:
@@ -376,7 +351,7 @@ def simulate(
             continue
         elif len(bridged) < bridges and model.bridge(min(BRIDGE_TRAVEL * nominal, travel - reached)):
             bridged.append(reached / span)
-            increment = AFTER_BRIDGE * nominal
+            increment, carried = AFTER_BRIDGE * nominal, True
         else:
             ops.wipe()
             tried = f"; carried past {len(bridged)} stops by a damped transient, not past this one" if bridges else ""
@@ -384,13 +359,15 @@ def simulate(
                                   f" (asked {eps:.4g}{tried})")
         reached = ops.nodeDisp(model.grip, 1)
         strains.append(reached / span)
-        forces.append(float(ops.getLoadFactor(model.pattern)))
+        # A bridge's end is read from the clamps (the new pattern's load factor is only
+        # applied at its first step); a static step's is its load factor, the grip's force.
+        forces.append(model.force() if carried else float(ops.getLoadFactor(model.pattern)))
         rises, _ = _rises(model, layout)
         flat.append(rises < FLAT_RISE * layout.lengths)
         sags.append(_sag(model, layout))
-    predicted = _predicted(model, layout, boundary, eps, forces[-1], pop, samples, x_low, centre, bridged)
-    simulation = Simulation(predicted=predicted, strains=np.array(strains), forces=np.array(forces),
-                            flat=np.array(flat), sags=np.array(sags), nodes=model.nodes, elements=model.elements)
+    path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
+    predicted = _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path)
+    simulation = Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements)
     ops.wipe()
     return simulation
 
@@ -419,8 +396,8 @@ def _sag(model: _Model, layout: _Layout) -> float:
     return float(y_mid - line)
 
 
-def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, force: float, pop: Array,
-               samples: int, x_low: float, centre: Array, bridged: Sequence[float]) -> Predicted:
+def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, pop: Array, samples: int,
+               x_low: float, centre: Array, bridged: Sequence[float], path: Path) -> Predicted:
     """The deformed sheet as the models' surface: each ribbon from the outline through its
     roots and its free part to the outline again, resampled to ``samples`` points."""
     ring = np.array([model.position(tag) for tag in layout.ring])
@@ -451,7 +428,7 @@ def _predicted(model: _Model, layout: _Layout, boundary: Array, eps: float, forc
         vertices=vertices, faces=faces, stations=layout.stations - centre[0], lengths=layout.lengths,
         rises=side * rises, tilts=np.arctan2(np.abs(offsets[:, 2]), offsets[:, 0]), backbone=middle,
         ribbons=rows_array, k=float(np.mean(k)), r=float(np.mean(np.minimum(ratios, 1.0))), eps=float(eps),
-        moduli=k, force=float(force), pops=pop, snaps=np.array(bridged, dtype=float),
+        moduli=k, force=float(path.forces[-1]), pops=pop, snaps=np.array(bridged, dtype=float), path=path,
     )
 
 

@@ -180,6 +180,9 @@ def forward_report(result: ForwardDesign) -> dict[str, Any]:
         "force_n": result.predicted.force,
         "n_ribbons": len(result.predicted.stations),
         "snaps_at": None if result.predicted.snaps is None else result.predicted.snaps.tolist(),
+        "path": None if (path := result.predicted.path) is None else {
+            "strain": path.strains.tolist(), "force_n": path.forces.tolist(),
+            "flat_ribbons": path.flat.sum(axis=1).tolist()},
         "off_branch": dict(zip(("against_seed", "higher_mode"),
                                (result.predicted.stations[picked].tolist() for picked in result.predicted.off_branch()))),
         "precursor_size_mm": np.ptp(result.boundary, axis=0).tolist(),
