@@ -142,8 +142,8 @@ def test_a_transient_bridge_ends_at_rest_on_the_static_path(monkeypatch) -> None
 def test_a_bridge_that_ends_the_run_gives_the_clamps_force(monkeypatch) -> None:
     """A stop one step short of the strain asked, and a bridge that travels a whole step:
     it carries the sheet to the end, and the shape's force is the clamps' reaction there,
-    the static run's within 0.1 %. Read as the new load pattern's factor, which no step
-    has applied yet, it was 0."""
+    the static run's within 0.1 % (a sanity check of the run's last step: the new load
+    pattern's factor, set to that reaction, reads the same here)."""
     static = _circle(0.02, bridges=0)
     monkeypatch.setattr(fe_sheet, "BRIDGE_TRAVEL", 1.0)
     ends = _bridged_once_at(0.02 - 0.02 / fe_sheet.STEPS, monkeypatch)

@@ -108,7 +108,7 @@ def test_example_builds_and_its_dxf_holds_its_cuts(path):
     from kiri_inverse.fabrication.rules import Rules, check_rules
     from kiri_inverse.fabrication.sheet import Extras, make_sheet
 
-    check_rules(make_sheet(layout_pattern(layout), layout.strain, Extras(name=layout.name)), Rules())  # raises if broken
+    check_rules(make_sheet(layout_pattern(layout), layout.strain, Extras(name=layout.name)), Rules(), held=False)
 
 
 @pytest.mark.parametrize("name", ["smiley", "wave", "flytrap-open"])

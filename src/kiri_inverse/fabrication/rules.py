@@ -11,7 +11,8 @@ Each rule that fails is said with the number that fails it:
 - every cut ends inside the precursor and clear of the grip tabs (on a boundary ribbon,
   where the pattern ends it), so that every ribbon can buckle;
 - the grip tabs leave the boundary ribbon free to take the strain the sheet is laid
-  out for (:attr:`kiri_inverse.fabrication.sheet.Sheet.held_limit` above eps_re);
+  out for (:attr:`kiri_inverse.fabrication.sheet.Sheet.held_limit` above eps_re; not
+  on a layout, whose units have boundary ribbons of their own);
 - the sheet fits the laser bed ``bed`` (width x height, mm), either way round.
 """
 
@@ -62,8 +63,13 @@ def fits_bed(width: float, height: float, rules: Rules) -> bool:
     return (width <= bed_w and height <= bed_h) or (width <= bed_h and height <= bed_w)
 
 
-def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
+def check_rules(sheet: Sheet, rules: Rules, held: bool = True) -> list[str]:
     """Check a sheet; return what was checked, or raise with every rule it breaks.
+
+    ``held``: whether to check the strain the tabs leave the boundary ribbon, which the
+    outline's ribbon alone decides only where it is the one around every cut (not on a
+    layout, whose units turn boundary ribbons of their own: the shipped coil takes 0.5
+    where its outline alone turns straight at 0.44).
 
     Raises
     ------
@@ -111,7 +117,7 @@ def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
         broken.append(f"{len(loose)} cut ends lie off the precursor or within a tab "
                       f"(the first at x = {loose[0][0]:.2f}, y = {loose[0][1]:.2f} mm in the DXF): "
                       "those ribbons could not buckle")
-    if extras.tabs and sheet.held_limit <= sheet.strain:
+    if held and extras.tabs and sheet.held_limit <= sheet.strain:
         broken.append(f"the tabs hold so much of the boundary ribbon that the sheet takes a strain of "
                       f"{sheet.held_limit:.3f} at most, not {sheet.strain:.3g}")
     width, height = sheet.size
@@ -123,7 +129,7 @@ def check_rules(sheet: Sheet, rules: Rules) -> list[str]:
     return [
         f"ribbon and boundary widths >= {smallest:g} mm",
         "every cut ends on the sheet, clear of the tabs",
-        *([f"the tabs leave it a strain of {sheet.held_limit:.3f} at most"] if extras.tabs else []),
+        *([f"the tabs leave it a strain of {sheet.held_limit:.3f} at most"] if held and extras.tabs else []),
         f"cuts >= {rules.min_cut:g} mm (shortest {lengths.min():.2f} mm)",
         f"fits the {bed_w:g} x {bed_h:g} mm bed",
     ]

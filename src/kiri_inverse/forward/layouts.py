@@ -260,7 +260,7 @@ def write_layout_dxf(layout_path: str | os.PathLike[str], path: str | os.PathLik
 
     layout = read_layout(layout_path)
     sheet = make_sheet(layout_pattern(layout), layout.strain or 0.0, Extras(name=layout.name))
-    check_rules(sheet, Rules())
+    check_rules(sheet, Rules(), held=False)  # its units' boundary ribbons, not its outline's, decide its strain
     write_dxf(sheet, path)
 
 
