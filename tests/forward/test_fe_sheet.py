@@ -155,13 +155,14 @@ def test_a_bridge_that_ends_the_run_gives_the_clamps_force(monkeypatch) -> None:
 
 @pytest.mark.slow
 def test_a_transient_bridge_carries_the_circle_past_the_static_paths_stop() -> None:
-    """The paper's circle on the way to 0.30: its static path stops at 0.1798 (the sway of
-    its tallest arches, docs/DEVELOPMENT.md); one bridge carries it on, and the static path
-    goes on past 0.2 before it stops again. A bridge that left the sheet where it stopped
-    (its own travel, a quarter step, ends at 0.1817) would stop there again."""
+    """The paper's circle on the way to 0.30: its static path stops at 0.226; one bridge
+    carries it on (about 4.5 minutes of transient, docs/DEVELOPMENT.md), and the static path
+    goes on past 0.25 before it stops again (near 0.30, where a second bridge takes it to
+    the end). A bridge that left the sheet where it stopped (its own travel, a quarter
+    step, ends at 0.228) would stop there again."""
     with pytest.raises(InfeasibleError, match="carried past 1 stops by a damped transient") as stopped:
         _circle(0.30, bridges=1)
-    assert float(str(stopped.value).split("past strain ")[1].split()[0]) > 0.2
+    assert float(str(stopped.value).split("past strain ")[1].split()[0]) > 0.25
 
 
 @pytest.mark.slow
