@@ -11,7 +11,10 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    rise, K at C and the sheet's lowest point (a run to a lower strain takes other steps
    and may stop short of it as well: then at 0.05 lower again); where that run's static path
    stopped and a damped transient carried it on (its snaps); and how far the affine and the
-   mechanics models' shapes are from the fe shape.
+   mechanics models' shapes are from the fe shape; the ribbons still flat along the fe run
+   and where its upper edge turns straight. The fe runs' force against strain goes to
+   outputs/fe-force-strain.csv and outputs/fe-force-strain.png, beside the mechanics
+   model's (outputs/force-strain.csv, from scripts/force_curves.py).
 2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
    each model's shape to the target (target -> shape RMS, shape -> target RMS, and the
    largest of the two ways), as a share of the target's length; and, where the fe run
@@ -21,12 +24,13 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
-The rows run in two processes at once; it takes about 85 minutes on two cores (the runs
-whose transient bridges do not come to rest take most of it).
+The rows run in two processes at once; it takes over two hours on two cores (the
+biconcave sheet's run alone more than one).
 """
 
 from __future__ import annotations
 
+import csv
 import re
 import time
 from multiprocessing import Pool
@@ -98,7 +102,18 @@ def snapped(shape) -> str:  # noqa: ANN001 - a Predicted
     return ", ".join(f"{strain:.3f}" for strain in shape.snaps) or "none"
 
 
-def basic_row(case: tuple[str, float, float]) -> list[str]:
+def buckling(path, strain: float) -> str:  # noqa: ANN001 - a Path
+    """The ribbons still flat at a quarter, a half, three quarters and all of ``strain``, and
+    where the upper edge turns straight, as the table prints them."""
+    flat = " / ".join(str(path.flat_at(share * strain)) for share in (0.25, 0.5, 0.75, 1.0))
+    try:
+        straight = f"{path.critical_strain():.3f}"
+    except InfeasibleError:
+        straight = "-"
+    return f"{flat} of {path.flat.shape[1]}; {straight}"
+
+
+def basic_row(case: tuple[str, float, float]) -> tuple[list[str], object]:  # -> (row, the fe Path or None)
     precursor, strain, width = case
     start = time.perf_counter()
     reached, fe_shape = reach(precursor, strain, width)
@@ -109,7 +124,7 @@ def basic_row(case: tuple[str, float, float]) -> list[str]:
         compared = compared if fe_shape is not None else compared - 0.05
     cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
     if fe_shape is None:
-        return cells + ["-"] * 6
+        return cells + ["-"] * 7, None
     shapes = {model: fe_shape if model == "fe" else
               forward_design(precursor, compared, ribbon_width=width, boundary_width=width, model=model)
               for model in MODELS}
@@ -119,9 +134,10 @@ def basic_row(case: tuple[str, float, float]) -> list[str]:
     lowest = " / ".join(f"{shapes[m].predicted.vertices[:, 2].min():.2f}" for m in MODELS)
     fe_length = float(np.ptp(shapes["fe"].predicted.vertices[:, 0]))
     near = from_fe({m: shapes[m].predicted for m in MODELS}, fe_length)
-    row = cells + [snapped(fe_shape.predicted), forces, rises, gauss, lowest, near]
+    path = fe_shape.predicted.path
+    row = cells + [snapped(fe_shape.predicted), buckling(path, compared), forces, rises, gauss, lowest, near]
     print(" | ".join(row), f"({time.perf_counter() - start:.0f} s)", flush=True)  # noqa: T201
-    return row
+    return row, path
 
 
 def distance(made, model: str):  # noqa: ANN001, ANN201 - a Design; (str, float, Predicted)
@@ -187,6 +203,44 @@ def mesh_row(case: tuple[str, float, int]) -> list[str]:
     return row
 
 
+def curves(names: list[str], paths: list) -> None:
+    """The fe runs' force against strain, beside the mechanics model's
+    (``outputs/force-strain.csv``, from ``scripts/force_curves.py``): writes
+    ``outputs/fe-force-strain.csv`` and ``outputs/fe-force-strain.png``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    with open(ROOT / "outputs" / "force-strain.csv", encoding="utf-8") as handle:
+        mechanics = list(csv.DictReader(handle))
+    figure, axes = plt.subplots(figsize=(7, 4.5), dpi=110)
+    rows = []
+    for (name, path), colour in zip(zip(names, paths, strict=True), ("C0", "C1", "C2"), strict=True):
+        label = name.split(":")[0]
+        theirs = [(float(r["strain"]), float(r["force_N"])) for r in mechanics if r["precursor"] == name]
+        if theirs:
+            axes.plot(*zip(*theirs, strict=True), "--", color=colour, label=f"{label}, mechanics")
+        if path is None:
+            continue
+        shown = path.strains >= 0.01  # as the mechanics curves, past the first steps' rise to buckling
+        axes.plot(path.strains[shown], path.forces[shown], "-", color=colour, label=f"{label}, fe")
+        rows += [[name, f"{e:.5f}", f"{f:.6g}", int(n), f"{g:.4f}"]
+                 for e, f, n, g in zip(path.strains, path.forces, path.flat.sum(axis=1), path.sags, strict=True)]
+    axes.set_xlabel("strain")
+    axes.set_ylabel("reaction force between the clamps (N)")
+    axes.set_yscale("log")
+    axes.set_title("the paper's basic precursors: fe (solid) and mechanics (dashed), PET 127 um")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(ROOT / "outputs" / "fe-force-strain.png")
+    with open(ROOT / "outputs" / "fe-force-strain.csv", "w", newline="", encoding="utf-8") as handle:
+        out = csv.writer(handle)
+        out.writerow(["precursor", "strain", "force_N", "flat_ribbons", "sag_mm"])
+        out.writerows(rows)
+
+
 def run(job: tuple[str, tuple]):  # noqa: ANN201 - what the job's function returns
     """One row's job (for the processes' pool): ``(kind, case)``."""
     kind, case = job
@@ -199,7 +253,9 @@ def main() -> None:
                ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS))])
     with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
         done = dict(zip(jobs, pool.map(run, jobs, chunksize=1), strict=True))
-    basic = [done[job] for job in jobs if job[0] == "basic"]
+    basic, paths = zip(*(done[job] for job in jobs if job[0] == "basic"), strict=True)
+    basic = list(basic)
+    curves([case[0] for case in BASIC], paths)
     designs, times = zip(*(done[job] for job in jobs if job[0] == "design"), strict=True)
     designs = list(designs)
     mesh = [done[job] for job in jobs if job[0] == "mesh"]
@@ -211,7 +267,8 @@ def main() -> None:
         "The last column: how far the affine / the mechanics model's shape is from the fe shape "
         "(RMS of the distances both ways, % of the fe shape's length):",
         "",
-        *table(["precursor", "paper's strain", "fe reaches", "compared at", "fe snaps at", "force (N)",
+        *table(["precursor", "paper's strain", "fe reaches", "compared at", "fe snaps at",
+                "fe: flat ribbons at 1/4, 1/2, 3/4, all of it; upper edge straight at", "force (N)",
                 "largest rise (mm)", "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
         "",
         "The shipped designs: target -> shape RMS (shape -> target RMS; the largest of both ways), "

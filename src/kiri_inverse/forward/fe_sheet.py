@@ -17,10 +17,9 @@ static path resumes from there; the strains where that happened are the shape's
 ``snaps``. A run that does not reach the strain asked raises, with the strain it reached,
 and gives no shape.
 
-Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference): it stops
-short of the paper's strains (the README's table says where); where the paper's circle
-stopped at 0.2385 the path met an instability of the tallest ribbons (a negative
-eigenvalue of the tangent, their in-plane sway).
+Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference) and the
+README's table: with the cut file's necked tabs it reaches the paper's strains on the
+square and the circle, not on the biconcave sheet.
 """
 
 from __future__ import annotations
