@@ -266,7 +266,7 @@ def held_strain_limit(boundary: Array, boundary_width: float, tabs: Sequence[Arr
     limits = []
     for side in (points[:, 1] > middle, points[:, 1] < middle):
         free = side & ~held
-        limits.append((free.sum() * step - float(np.ptp(points[free, 0]))) / length)
+        limits.append((free.sum() * step - float(np.ptp(points[free, 0]))) / length if free.any() else 0.0)
     return min(limits)
 
 
