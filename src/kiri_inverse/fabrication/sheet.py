@@ -345,8 +345,8 @@ def _engraving(
     outline: Array,
 ) -> list[Text]:
     """The instructions: two lines on each tab, running along y, of one height on both
-    tabs and inside each grip pad (``gap`` beyond the sheet's end) with a margin; without
-    tabs, under the sheet."""
+    tabs and inside each grip pad (``gap`` beyond the sheet's end; beyond the clamp hole
+    if there is one) with a margin; without tabs, under the sheet."""
     if not extras.engrave:
         return []
     left = [extras.name, f"stretch along X by {100 * eps_re:.1f} %"]
@@ -358,8 +358,9 @@ def _engraving(
         x = float(outline[:, 0].min())
         return [Text(x, top - 1.6 * i * height, height, 0.0, words) for i, words in enumerate(lines)]
     hole = extras.clamp_hole or 0.0
-    reach = (extras.tab_length / 2 - hole / 2 if hole else extras.tab_length) - gap
-    strip = reach - 2 * ENGRAVE_MARGIN  # across the lines, along x
+    # Beyond the clamp hole if there is one (the pad's wider side), else the whole pad.
+    start = extras.tab_length / 2 + hole / 2 if hole else gap
+    strip = extras.tab_length - start - 2 * ENGRAVE_MARGIN  # across the lines, along x
     span = tab_width - 2 * ENGRAVE_MARGIN  # along the lines, along y
     boxes = {words: measure(words, 1.0) for words in (*left, *right)}
     # Each tab's two lines at height 1: across them (with the gap between) and along the longer.
@@ -368,7 +369,7 @@ def _engraving(
     height = min(ENGRAVE_HEIGHT, *(strip / a for a in across), *(span / a for a in along))
     texts = []
     for (end, direction), lines, size in zip(((ends[0], -1.0), (ends[1], 1.0)), (left, right), across, strict=True):
-        near = end + direction * (gap + ENGRAVE_MARGIN)
+        near = end + direction * (start + ENGRAVE_MARGIN)
         edge = min(near, near + direction * strip) + 0.5 * (strip - size * height)  # centred across the strip
         for words in lines:
             low, high = boxes[words]
