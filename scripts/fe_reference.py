@@ -1,6 +1,6 @@
 """The finite-element reference beside the affine and the mechanics models.
 
-    python scripts/fe_reference.py
+    python scripts/fe_reference.py [--keep FOLDER]
 
 Writes outputs/fe-reference.md (the README's table between its generated markers):
 
@@ -25,12 +25,16 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
 The rows run in two processes at once; it takes over two hours on two cores (the
-biconcave sheet's run alone more than one).
+biconcave sheet's run alone more than one). With ``--keep FOLDER`` each row's result is
+kept there as it is done, and a row found there is not run again: a run stopped part way
+resumes where it was (empty the folder after a change to the models).
 """
 
 from __future__ import annotations
 
+import argparse
 import csv
+import pickle
 import re
 import time
 from multiprocessing import Pool
@@ -43,17 +47,21 @@ from kiri_inverse import design
 from kiri_inverse.defaults import CHECK_SAMPLES, CHECK_SEED, MODELS
 from kiri_inverse.errors import InfeasibleError
 from kiri_inverse.fabrication.ribbons import Ribbons
-from kiri_inverse.fabrication.sheet import default_tabs
+from kiri_inverse.fabrication.sheet import default_tabs, held_strain_limit
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.design import forward_design
 from kiri_inverse.forward.distance import Surface, compare
 from kiri_inverse.forward.models import predict
-from kiri_inverse.forward.primitives import paper_biconcave
+from kiri_inverse.forward.primitives import paper_biconcave, precursor_outline
 
 ROOT = Path(__file__).resolve().parents[1]
-#: The paper's basic precursors: (precursor, strain, ribbon and boundary ribbon width).
-BASIC = (("circle:60", 0.30, 1.5), ("rectangle:60x60", 0.65, 1.5),
-         ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.47, 0.75))
+#: The paper's basic precursors: (precursor, strain, ribbon and boundary ribbon width, the
+#: stops of the fe run's static path a transient may bridge: None for the default). The
+#: biconcave sheet's 1.47 lies past the strain its tabs leave it (1.31): its static path
+#: stops at 1.12 in three minutes, and bridged on from there the run went on for over an
+#: hour without reaching 1.47 or giving up, so it is compared on its static path alone.
+BASIC = (("circle:60", 0.30, 1.5, None), ("rectangle:60x60", 0.65, 1.5, None),
+         ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.47, 0.75, 0))
 TARGETS, METHODS = ("droplet", "vase", "spheroid"), ("eq4", "tuned")
 #: The Eq. 4 designs simulated again at half the element sizes (the two whose fe runs reach eps_re).
 MESHED = ("vase", "droplet")
@@ -88,11 +96,12 @@ def nearer(rows: list[list[str]], label) -> list[str]:  # noqa: ANN001 - row -> 
     return phrases
 
 
-def reach(precursor: str, strain: float, width: float):  # -> (float, ForwardDesign | None)
+def reach(precursor: str, strain: float, width: float, bridges: int | None):  # -> (float, ForwardDesign | None)
     """The strain the fe model reaches on the way to ``strain``, and its shape there when
     it converges (``strain`` itself then)."""
     try:
-        return strain, forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe")
+        return strain, forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe",
+                                      bridges=bridges)
     except InfeasibleError as error:
         return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1]), None
 
@@ -113,14 +122,21 @@ def buckling(path, strain: float) -> str:  # noqa: ANN001 - a Path
     return f"{flat} of {path.flat.shape[1]}; {straight}"
 
 
-def basic_row(case: tuple[str, float, float]) -> tuple[list[str], object]:  # -> (row, the fe Path or None)
-    precursor, strain, width = case
+def held(precursor: str, width: float) -> str:
+    """The strain the sheet's default grip tabs leave it (where its boundary ribbon's
+    centre line turns straight between them), as the table prints it."""
+    boundary = precursor_outline(precursor)
+    return f"{held_strain_limit(boundary, width, default_tabs(boundary, width)):.2f}"
+
+
+def basic_row(case: tuple[str, float, float, int | None]) -> tuple[list[str], object]:  # -> (row, fe Path or None)
+    precursor, strain, width, bridges = case
     start = time.perf_counter()
-    reached, fe_shape = reach(precursor, strain, width)
+    reached, fe_shape = reach(precursor, strain, width, bridges)
     compared = strain if reached >= strain else np.floor(reached / 0.05 + 1e-9) * 0.05
     # A run to a lower strain takes other steps, and may stop short of it too: then 0.05 lower.
     while fe_shape is None and compared > 0:
-        fe_shape = reach(precursor, compared, width)[1]
+        fe_shape = reach(precursor, compared, width, bridges)[1]
         compared = compared if fe_shape is not None else compared - 0.05
     cells = [precursor.split(":")[0], f"{strain:g}", f"{reached:.3f}", f"{compared:.2f}"]
     if fe_shape is None:
@@ -241,20 +257,35 @@ def curves(names: list[str], paths: list) -> None:
         out.writerows(rows)
 
 
-def run(job: tuple[str, tuple]):  # noqa: ANN201 - what the job's function returns
-    """One row's job (for the processes' pool): ``(kind, case)``."""
+def run(job: tuple[str, tuple], keep: Path | None = None):  # noqa: ANN201 - what the job's function returns
+    """One row's job (for the processes' pool): ``(kind, case)``; its result kept in the
+    folder ``keep``, or read from there when it is there already."""
     kind, case = job
-    return {"basic": basic_row, "design": design_row, "mesh": mesh_row}[kind](case)
+    kept = keep / (re.sub(r"[^0-9A-Za-z.]+", "-", "-".join(map(str, (kind, *case)))) + ".pickle") if keep else None
+    if kept is not None and kept.exists():
+        with open(kept, "rb") as handle:
+            return pickle.load(handle)  # noqa: S301 - this script's own results
+    done = {"basic": basic_row, "design": design_row, "mesh": mesh_row}[kind](case)
+    if kept is not None:
+        with open(kept.with_suffix(".part"), "wb") as handle:
+            pickle.dump(done, handle)
+        kept.with_suffix(".part").replace(kept)
+    return done
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--keep", type=Path, help="keep each row's result in this folder and reuse those there")
+    keep = parser.parse_args().keep
+    if keep is not None:
+        keep.mkdir(parents=True, exist_ok=True)
     jobs = ([("basic", case) for case in BASIC] + [("design", (name, method)) for name in TARGETS for method in METHODS]
             + [("mesh", (name, element, segments)) for name in MESHED for element, segments in
                ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS))])
     with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
-        done = dict(zip(jobs, pool.map(run, jobs, chunksize=1), strict=True))
+        done = dict(zip(jobs, pool.starmap(run, [(job, keep) for job in jobs], chunksize=1), strict=True))
     basic, paths = zip(*(done[job] for job in jobs if job[0] == "basic"), strict=True)
-    basic = list(basic)
+    basic = [row[:2] + [held(case[0], case[2])] + row[2:] for row, case in zip(basic, BASIC, strict=True)]
     curves([case[0] for case in BASIC], paths)
     designs, times = zip(*(done[job] for job in jobs if job[0] == "design"), strict=True)
     designs = list(designs)
@@ -262,12 +293,15 @@ def main() -> None:
     lines = [
         "The paper's basic precursors. Each figure is given affine / mechanics / fe (the force: "
         "mechanics / fe, N); K at C as K a^2; the lowest point of the sheet below its clamps (mm). "
+        "The tabs leave it: the strain where the boundary ribbon's centre line turns straight between the "
+        "grip tabs, which no sheet cut so passes. "
         "Compared at the paper's strain, or at the largest multiple of 0.05 the fe run reaches (and a run "
-        "to that strain reaches too). "
+        "to that strain reaches too); the biconcave sheet's run is its static path alone (no transient "
+        "carries it past a stop). "
         "The last column: how far the affine / the mechanics model's shape is from the fe shape "
         "(RMS of the distances both ways, % of the fe shape's length):",
         "",
-        *table(["precursor", "paper's strain", "fe reaches", "compared at", "fe snaps at",
+        *table(["precursor", "paper's strain", "the tabs leave it", "fe reaches", "compared at", "fe snaps at",
                 "fe: flat ribbons at 1/4, 1/2, 3/4, all of it; upper edge straight at", "force (N)",
                 "largest rise (mm)", "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
         "",
@@ -279,7 +313,7 @@ def main() -> None:
                designs),
         "",
         "Nearer the fe shape, where the fe run reaches the strain: "
-        + "; ".join(nearer(basic, lambda row: f"{row[0]} at {row[3]}")
+        + "; ".join(nearer(basic, lambda row: f"{row[0]} at {row[4]}")
                     + nearer(designs, lambda row: f"{row[0]} {row[1]}")) + ".",
         "",
         "The fe model's mesh, on the vase's and the droplet's Eq. 4 designs (largest element along the "

@@ -154,6 +154,18 @@ def test_a_bridge_that_ends_the_run_gives_the_clamps_force(monkeypatch) -> None:
 
 
 @pytest.mark.slow
+def test_a_forward_design_on_its_static_path_alone_stops_at_the_first_stop(monkeypatch) -> None:
+    """``forward_design(..., bridges=0)`` reaches the simulation: at a stop of the static
+    path the run gives up there, with no transient tried (where the default bridges it
+    and goes on to the strain asked)."""
+    ends = _bridged_once_at(0.01, monkeypatch)
+    with pytest.raises(InfeasibleError, match=r"did not converge past strain 0\.01\d* \(asked 0\.02\)$"):
+        forward_design("circle:60", 0.02, model="fe", bridges=0)
+    assert ends == []
+    assert forward_design("circle:60", 0.02, model="fe").predicted.snaps.size == 1
+
+
+@pytest.mark.slow
 def test_a_transient_bridge_carries_the_circle_past_the_static_paths_stop() -> None:
     """The paper's circle on the way to 0.30: its static path stops at 0.226; one bridge
     carries it on (about 4.5 minutes of transient, docs/DEVELOPMENT.md), and the static path

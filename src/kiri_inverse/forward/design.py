@@ -188,6 +188,7 @@ def forward_design(
     pop: npt.ArrayLike | str | None = None,
     model: str = MODELS[0],
     material: Material | None = None,
+    bridges: int | None = None,
 ) -> ForwardDesign:
     """Stretch a precursor (a kiri-inverse DXF, a primitive or a layout JSON) by ``strain``.
 
@@ -205,6 +206,9 @@ def forward_design(
         The forward model (:mod:`kiri_inverse.forward.models`).
     material : Material, optional
         For the mechanics and the fe models (default PET 127 um).
+    bridges : int, optional
+        For the fe model: how many stops of its static path a damped transient may carry
+        the run past (see :func:`~kiri_inverse.forward.models.predict`).
 
     Raises
     ------
@@ -235,7 +239,7 @@ def forward_design(
     if isinstance(pop, str):
         pop = pop_signs(pop, len(pattern.stations))
     material = material or materials.material()
-    predicted = predict(pattern, strain, model, material, pop)
+    predicted = predict(pattern, strain, model, material, pop, bridges)
     middle = int(np.argmin(np.abs(predicted.stations)))
     half_length = 0.5 * float(np.ptp(pattern.boundary[:, 0]))
     curvature = analyse(predicted.vertices, predicted.faces, predicted.backbone[middle], half_length)

@@ -42,13 +42,16 @@ def predict(
     model: str = MODELS[0],
     material: Material | None = None,
     pop: npt.ArrayLike | None = None,
+    bridges: int | None = None,
 ) -> Predicted:
     """The shape ``pattern`` takes at strain ``eps`` under the forward ``model``.
 
     ``material`` matters to the mechanics and fe models (default PET 127 um); ``pop`` (+1
     or -1 per ribbon, the side it pops to) to the affine model and the fe model (which
     seeds each ribbon's buckling on that side). The fe model clamps the sheet where the
-    cut file's grip tabs are (their default size).
+    cut file's grip tabs are (their default size); ``bridges``, how many stops of its
+    static path a damped transient may carry it past (default
+    :data:`~kiri_inverse.forward.fe_sheet.BRIDGES`; 0: the static path only).
 
     Raises
     ------
@@ -67,7 +70,8 @@ def predict(
         from .fe_sheet import simulate  # imports OpenSeesPy
 
         clamps = default_tabs(pattern.boundary, pattern.boundary_width)
-        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop).predicted
+        more = {} if bridges is None else {"bridges": bridges}
+        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop, **more).predicted
     from .mechanics import solve  # imports scipy.optimize
 
     if pop is not None and np.any(np.asarray(pop) < 0):
