@@ -1,0 +1,34 @@
+"""The scripts that make the docs' figures: what they do besides the models."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+from .conftest import ROOT
+
+
+def _fe_reference(monkeypatch):
+    """scripts/fe_reference.py as a module (it imports scripts/compare_methods.py)."""
+    monkeypatch.syspath_prepend(str(ROOT / "scripts"))
+    spec = importlib.util.spec_from_file_location("fe_reference", ROOT / "scripts" / "fe_reference.py")
+    module = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, "fe_reference", module)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_fe_reference_keeps_each_row_and_does_not_run_it_again(monkeypatch, tmp_path) -> None:
+    """With a folder to keep them in, a row's result is written there when it is done and
+    read back instead of run the next time (a run stopped part way resumes); each case
+    its own file, and no partial file left."""
+    script = _fe_reference(monkeypatch)
+    calls = []
+    monkeypatch.setattr(script, "mesh_row", lambda case: calls.append(case) or [f"row of {case[0]}", case[1]])
+    first, other = ("mesh", ("vase", 2.0, 8)), ("mesh", ("vase", 1.0, 16))
+    assert script.run(first, tmp_path) == ["row of vase", 2.0]
+    assert script.run(first, tmp_path) == ["row of vase", 2.0]
+    assert script.run(other, tmp_path) == ["row of vase", 1.0]
+    assert calls == [first[1], other[1]]
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["mesh-vase-1.0-16.pickle", "mesh-vase-2.0-8.pickle"]
+    assert script.run(first) == ["row of vase", 2.0] and len(calls) == 3  # nothing kept: run each time
