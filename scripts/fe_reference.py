@@ -129,6 +129,13 @@ def held(precursor: str, width: float) -> str:
     return f"{held_strain_limit(boundary, width, default_tabs(boundary, width)):.2f}"
 
 
+def sagged(path) -> str:  # noqa: ANN001 - a Path or None
+    """How far the fe run's upper edge is from straight at its end (:attr:`Path.sags`: its
+    middle below the line between the outermost ribbons' roots, mm; negative: still
+    concave), as the table prints it."""
+    return "-" if path is None else f"{path.sags[-1]:+.2f}"
+
+
 def basic_row(case: tuple[str, float, float, int | None]) -> tuple[list[str], object]:  # -> (row, fe Path or None)
     precursor, strain, width, bridges = case
     start = time.perf_counter()
@@ -285,7 +292,8 @@ def main() -> None:
     with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
         done = dict(zip(jobs, pool.starmap(run, [(job, keep) for job in jobs], chunksize=1), strict=True))
     basic, paths = zip(*(done[job] for job in jobs if job[0] == "basic"), strict=True)
-    basic = [row[:2] + [held(case[0], case[2])] + row[2:] for row, case in zip(basic, BASIC, strict=True)]
+    basic = [row[:2] + [held(case[0], case[2])] + row[2:7] + [sagged(path)] + row[7:]
+             for row, case, path in zip(basic, BASIC, paths, strict=True)]
     curves([case[0] for case in BASIC], paths)
     designs, times = zip(*(done[job] for job in jobs if job[0] == "design"), strict=True)
     designs = list(designs)
@@ -302,7 +310,8 @@ def main() -> None:
         "(RMS of the distances both ways, % of the fe shape's length):",
         "",
         *table(["precursor", "paper's strain", "the tabs leave it", "fe reaches", "compared at", "fe snaps at",
-                "fe: flat ribbons at 1/4, 1/2, 3/4, all of it; upper edge straight at", "force (N)",
+                "fe: flat ribbons at 1/4, 1/2, 3/4, all of it; upper edge straight at",
+                "fe: upper edge's sag at the end (mm)", "force (N)",
                 "largest rise (mm)", "K a^2 at C", "lowest z (mm)", "from the fe shape (%)"], basic),
         "",
         "The shipped designs: target -> shape RMS (shape -> target RMS; the largest of both ways), "

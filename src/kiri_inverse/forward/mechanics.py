@@ -209,6 +209,14 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     return dataclasses.replace(chain, lengths=np.maximum(chain.lengths, 2.0 * rest))
 
 
+def _capped(elastic: Array, cap: Array) -> tuple[Array, Array, Array]:
+    """Where the joints' moments are capped (a finite ``cap``), the caps there (1 where
+    none), and the capped moment's argument ``elastic / cap`` (0 where none)."""
+    finite = np.isfinite(cap)
+    capped = np.where(finite, cap, 1.0)
+    return finite, capped, np.where(finite, elastic / capped, 0.0)
+
+
 def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array) -> tuple[Array, Array]:
     """Energy of joints turned by ``turn`` from their flat turning, and its derivative.
 
@@ -218,9 +226,7 @@ def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array
     is smooth and convex. An infinite cap leaves the joint elastic.
     """
     elastic = stiffness * turn / step
-    finite = np.isfinite(cap)
-    capped = np.where(finite, cap, 1.0)
-    x = np.where(finite, elastic / capped, 0.0)
+    finite, capped, x = _capped(elastic, cap)
     moment = np.where(finite, capped * np.tanh(x), elastic)
     # log cosh x = logaddexp(x, -x) - log 2, without overflow
     energy = np.where(finite, capped**2 * step / stiffness * (np.logaddexp(x, -x) - np.log(2.0)), 0.5 * elastic * turn)
@@ -231,8 +237,7 @@ def _joint_stiffness(turn: Array, stiffness: float, step: Array | float, cap: Ar
     """``d moment / d turn`` of :func:`_joint_energy`'s joints: ``EI / step``, times
     ``sech^2`` of the moment's argument where the moment is capped."""
     elastic = np.broadcast_to(stiffness / step, np.shape(turn))
-    finite = np.isfinite(cap)
-    x = np.where(finite, elastic * turn / np.where(finite, cap, 1.0), 0.0)
+    finite, _, x = _capped(elastic * turn, cap)
     return np.where(finite, elastic / np.cosh(np.clip(x, -300.0, 300.0)) ** 2, elastic)
 
 
