@@ -5,14 +5,15 @@
 Writes outputs/fe-reference.md (the README's table between its generated markers):
 
 1. The paper's three basic precursors (circle 60 mm at 0.30, square 60 mm at 0.65, the
-   paper-like biconcave sheet at 1.47 with 0.75 mm ribbons): the strain the
-   finite-element run reaches, and at the paper's strain, or where the run stops short
+   paper-like biconcave sheet at 1.47 with 0.75 mm ribbons): the strain their grip tabs
+   leave them (:func:`kiri_inverse.fabrication.sheet.held_strain_limit`), the strain the
+   finite-element run reaches (the biconcave sheet's on its static path alone), and at the paper's strain, or where the run stops short
    of it at the largest multiple of 0.05 it reaches, each model's grip force, largest
    rise, K at C and the sheet's lowest point (a run to a lower strain takes other steps
    and may stop short of it as well: then at 0.05 lower again); where that run's static path
    stopped and a damped transient carried it on (its snaps); and how far the affine and the
-   mechanics models' shapes are from the fe shape; the ribbons still flat along the fe run
-   and where its upper edge turns straight. The fe runs' force against strain goes to
+   mechanics models' shapes are from the fe shape; the ribbons still flat along the fe run,
+   where its upper edge turns straight and how far from straight it is at the end. The fe runs' force against strain goes to
    outputs/fe-force-strain.csv and outputs/fe-force-strain.png, beside the mechanics
    model's (outputs/force-strain.csv, from scripts/force_curves.py).
 2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
@@ -25,7 +26,8 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
 The rows run in two processes at once; it takes over two hours on two cores (the
-biconcave sheet's run alone more than one). With ``--keep FOLDER`` each row's result is
+circle's, the spheroid's and the vase's at half the element sizes each half an hour or
+more, their transient bridges crawling). With ``--keep FOLDER`` each row's result is
 kept there as it is done, and a row found there is not run again: a run stopped part way
 resumes where it was (empty the folder after a change to the models).
 """
@@ -292,7 +294,7 @@ def main() -> None:
     with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
         done = dict(zip(jobs, pool.starmap(run, [(job, keep) for job in jobs], chunksize=1), strict=True))
     basic, paths = zip(*(done[job] for job in jobs if job[0] == "basic"), strict=True)
-    basic = [row[:2] + [held(case[0], case[2])] + row[2:7] + [sagged(path)] + row[7:]
+    basic = [row[:2] + [held(case[0], case[2])] + row[2:6] + [sagged(path)] + row[6:]
              for row, case, path in zip(basic, BASIC, paths, strict=True)]
     curves([case[0] for case in BASIC], paths)
     designs, times = zip(*(done[job] for job in jobs if job[0] == "design"), strict=True)
