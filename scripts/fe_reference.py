@@ -7,13 +7,14 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
 1. The paper's three basic precursors (circle 60 mm at 0.30, square 60 mm at 0.65, the
    paper-like biconcave sheet at 1.47 with 0.75 mm ribbons): the strain their grip tabs
    leave them (:func:`kiri_inverse.fabrication.sheet.held_strain_limit`), the strain the
-   finite-element run reaches (the biconcave sheet's on its static path alone), and at the paper's strain, or where the run stops short
-   of it at the largest multiple of 0.05 it reaches, each model's grip force, largest
-   rise, K at C and the sheet's lowest point (a run to a lower strain takes other steps
-   and may stop short of it as well: then at 0.05 lower again); where that run's static path
-   stopped and a damped transient carried it on (its snaps); and how far the affine and the
-   mechanics models' shapes are from the fe shape; the ribbons still flat along the fe run,
-   where its upper edge turns straight and how far from straight it is at the end. The fe runs' force against strain goes to
+   finite-element run reaches (the biconcave sheet's on its static path alone), and at
+   the paper's strain, or where the run stops short of it at the largest multiple of 0.05
+   it reaches, each model's grip force, largest rise, K at C and the sheet's lowest point
+   (a run to a lower strain takes other steps and may stop short of it as well: then at
+   0.05 lower again); where that run's static path stopped and a damped transient carried
+   it on (its snaps); how far the affine and the mechanics models' shapes are from the fe
+   shape; the ribbons still flat along the fe run, where its upper edge turns straight
+   and how far from straight it is at the end. The fe runs' force against strain goes to
    outputs/fe-force-strain.csv and outputs/fe-force-strain.png, beside the mechanics
    model's (outputs/force-strain.csv, from scripts/force_curves.py).
 2. The shipped targets, each designed by Eq. 4 and by the tuned method: the distance of
@@ -334,7 +335,8 @@ def main() -> None:
         *table(["design", "element (mm)", "a ribbon", "nodes", "force (N)", "largest rise (mm)", "RMS (%)",
                 "off their branch", "snaps at", "seconds"], mesh),
         "",
-        "Time of the fe model beside the mechanics model's on each design: " + "; ".join(times) + ".",
+        "Time of the fe model beside the mechanics model's on each design (as each ran beside other rows, on a shared "
+        "machine): " + "; ".join(times) + ".",
         "",
     ]
     publish(lines, "fe-reference.md")
