@@ -67,11 +67,11 @@ def predict(
         return forward(pattern.boundary, pattern.stations, eps, pop=pop)
     ribbons = Ribbons(material or preset(), pattern.ribbon_width, pattern.boundary_width)
     if model == "fe":
-        from .fe_sheet import simulate  # imports OpenSeesPy
+        from .fe_sheet import BRIDGES, simulate  # imports OpenSeesPy
 
         clamps = default_tabs(pattern.boundary, pattern.boundary_width)
-        more = {} if bridges is None else {"bridges": bridges}
-        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop, **more).predicted
+        bridges = BRIDGES if bridges is None else bridges
+        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop, bridges=bridges).predicted
     from .mechanics import solve  # imports scipy.optimize
 
     if pop is not None and np.any(np.asarray(pop) < 0):
