@@ -106,7 +106,9 @@ def reach(precursor: str, strain: float, width: float, bridges: int | None):  # 
         return strain, forward_design(precursor, strain, ribbon_width=width, boundary_width=width, model="fe",
                                       bridges=bridges)
     except InfeasibleError as error:
-        return float(re.search(r"past strain ([0-9.e-]+)", str(error))[1]), None
+        if error.reached is None:  # not a run that stopped short
+            raise
+        return error.reached, None
 
 
 def snapped(shape) -> str:  # noqa: ANN001 - a Predicted

@@ -56,7 +56,9 @@ class KiriError(Exception):
     def extended(self, more: str) -> KiriError:
         """The same kind of error, about the same parameter, with ``more`` after its message."""
         error = type(self)(self.template + more)
-        error.parameter = self.parameter
+        for name, value in vars(self).items():  # the parameter and what else the error carries
+            if name != "template":
+                setattr(error, name, value)
         return error
 
     def render(self, terms: Mapping[str, str] | None = None) -> str:
@@ -81,7 +83,12 @@ class TargetFileError(MeshError):
 
 
 class InfeasibleError(KiriError, ValueError):
-    """The target cannot be reached by elastica ribbons (Eq. 4 has no solution)."""
+    """The target cannot be reached by elastica ribbons (Eq. 4 has no solution), or a
+    strain cannot: ``reached``, for a simulation that stopped short, the strain it got to."""
+
+    def __init__(self, message: str, *, parameter: str | None = None, reached: float | None = None) -> None:
+        self.reached = reached
+        super().__init__(message, parameter=parameter)
 
 
 class DesignRuleError(KiriError, ValueError):

@@ -85,6 +85,7 @@ def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypat
                        ) as refused:
         forward_design("circle:60", 0.1, model="fe")
     assert float(str(refused.value).split("past strain ")[1].split()[0]) < 1e-3
+    assert f"past strain {refused.value.reached:.4g} " in str(refused.value)  # the strain it carries, as it says
     out = tmp_path / "circle.ply"
     assert main(["forward", "circle:60", "--strain", "0.1", "--model", "fe", "-o", str(out)]) == 4
     err = capsys.readouterr().err

@@ -355,7 +355,7 @@ def simulate(
             ops.wipe()
             tried = f"; carried past {len(bridged)} stops by a damped transient, not past this one" if bridges else ""
             raise InfeasibleError(f"the finite-element simulation did not converge past strain {reached / span:.4g}"
-                                  f" (asked {eps:.4g}{tried})")
+                                  f" (asked {eps:.4g}{tried})", reached=reached / span)
         reached = ops.nodeDisp(model.grip, 1)
         strains.append(reached / span)
         # A bridge's end is read from the clamps (the new pattern's load factor is only
