@@ -209,28 +209,30 @@ def tilt_bounds(f: Array, y: Array, w: Array, outline: Array) -> tuple[Array, Ar
     ``(f_i, y_ij)`` along x to the outline's nearest crossing of the line ``Y = y_ij`` on
     that side. Points with ``w = 0`` (the ribbon's ends, on the outline) set no bound. A
     dense outline (a large target's boundary) is taken at every few points, at most
-    ``OUTLINE_POINTS``: the curve between moves by a sagitta far below a micrometre. Only
-    the edges within a ribbon's farthest reach ``max_j w_ij`` of ``f_i`` along x are
-    measured: a crossing farther away bounds ``|cos a|`` by more than 1.
+    ``OUTLINE_POINTS``: the curve between moves by a sagitta far below a micrometre. The
+    edges each point's level crosses are found among the edges sorted by level, not by
+    measuring every edge against every point.
     """
     start = outline[:: -(-len(outline) // OUTLINE_POINTS)]
     end = np.roll(start, -1, axis=0)
     span = float(np.ptp(start[:, 0]))
-    farthest = w.max(axis=1, initial=0.0)[:, None]
-    near = ((np.minimum(start[:, 0], end[:, 0]) <= f[:, None] + farthest)
-            & (np.maximum(start[:, 0], end[:, 0]) >= f[:, None] - farthest))
-    ribbon, edge = np.nonzero(near)  # each ribbon with the edges within its reach
-    a, b = start[edge][:, None, :], end[edge][:, None, :]
-    level = y[ribbon]
-    hit = ((a[..., 1] <= level) & (level < b[..., 1])) | ((b[..., 1] <= level) & (level < a[..., 1]))
-    pair, point = np.nonzero(hit & (w[ribbon] > 1e-9 * span))  # the edges each lifted point's level crosses
-    i, a, b = ribbon[pair], a[pair, 0], b[pair, 0]
-    x = a[:, 0] + (y[i, point] - a[:, 1]) / (b[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0])  # where they cross
+    ribbon, point = np.nonzero(w > 1e-9 * span)  # the lifted points
+    level = y[ribbon, point]
+    order = np.argsort(level, kind="stable")
+    # Edge e is crossed by the levels in [min y, max y) of its ends: a run of the sorted levels.
+    first = np.searchsorted(level[order], np.minimum(start[:, 1], end[:, 1]), side="left")
+    count = np.searchsorted(level[order], np.maximum(start[:, 1], end[:, 1]), side="left") - first
+    edge = np.repeat(np.arange(len(start)), count)
+    crossing = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+    i, level = ribbon[crossing], level[crossing]
+    a, b = start[edge], end[edge]
+    x = a[:, 0] + (level - a[:, 1]) / (b[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0])  # where they cross
+    reach_w = w[i, point[crossing]]
     bounds = np.ones((2, len(f)))
     for side, sign in enumerate((1.0, -1.0)):
         reach = sign * (x - f[i])
         room = np.where(reach >= -1e-9 * span, np.maximum(reach, 0.0), np.inf)
-        np.minimum.at(bounds[side], i, room / w[i, point])
+        np.minimum.at(bounds[side], i, room / reach_w)
     return bounds[0], bounds[1]
 
 
