@@ -191,21 +191,26 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     released = np.zeros(len(values), dtype=bool)  # let go in this step
     diagonal = np.diag_indices(len(x))
     limit = 2 * len(values) + 2
+    factored = None  # the working set the factorization was made with
     for attempt in range(limit):
         last = attempt == limit - 1  # no more changes of the working set: its step stands
         working = np.flatnonzero(held)
         a = np.vstack([point.equality_jacobian, jacobian[working]])
         c = np.concatenate([point.equalities, values[working]])
-        rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
-        matrix = hessian + rho * a.T @ a
-        gradient = point.gradient + rho * a.T @ c
-        while True:
-            shifted = matrix.copy()
-            shifted[diagonal] += delta + levenberg * size
-            factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
-            if info == 0:
-                break
-            delta = max(1e-10 * size, 10.0 * delta)
+        # The convexifying rho a'a of constraints that stay in the working set does not change
+        # the step (a dx is fixed there): a working set that only grew keeps the factorization.
+        if factored is None or not np.isin(factored, working).all():
+            rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
+            matrix = hessian + rho * a.T @ a
+            gradient = point.gradient + rho * a.T @ c
+            while True:
+                shifted = matrix.copy()
+                shifted[diagonal] += delta + levenberg * size
+                factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
+                if info == 0:
+                    break
+                delta = max(1e-10 * size, 10.0 * delta)
+            factored = working
         solved, _ = _potrs(factor, np.column_stack([gradient, a.T]), lower=False)
         inverse_g, inverse_a = solved[:, 0], solved[:, 1:]
         schur, right = a @ inverse_a, a @ inverse_g - c
