@@ -169,7 +169,7 @@ def test_a_forward_design_on_its_static_path_alone_stops_at_the_first_stop(monke
 @pytest.mark.slow
 def test_a_transient_bridge_carries_the_circle_past_the_static_paths_stop() -> None:
     """The paper's circle on the way to 0.30: its static path stops at 0.226; one bridge
-    carries it on (about 4.5 minutes of transient, docs/DEVELOPMENT.md), and the static path
+    carries it on (a damped transient of some minutes, docs/DEVELOPMENT.md), and the static path
     goes on past 0.25 before it stops again (near 0.30, where a second bridge takes it to
     the end). A bridge that left the sheet where it stopped (its own travel, a quarter
     step, ends at 0.228) would stop there again."""

@@ -117,8 +117,9 @@ class _Model:
         ops.analysis("Static")
         return self._solve(lambda: ops.analyze(1))
 
-    def _solve(self, analyze: Callable[[], int]) -> bool:
-        for algorithm in ALGORITHMS:
+    def _solve(self, analyze: Callable[[], int], algorithms: Sequence[Sequence] = ALGORITHMS) -> bool:
+        """``analyze`` with each of ``algorithms`` in turn until one converges."""
+        for algorithm in algorithms:
             self.ops.algorithm(*algorithm)
             if analyze() == 0:
                 return True
