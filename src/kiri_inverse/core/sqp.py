@@ -11,8 +11,7 @@ would break inequalities outside it adds those, and those whose multipliers come
 negative are let go, together, not to join again in that step (one at a time, the inner
 loop took three times as many factorizations on the mechanics chain). The model is
 convexified on the constraints' tangent space (``W + rho A'A``, which does not change
-the step, plus ``delta I`` until its Cholesky factorization exists; a working set that
-only grew since the factorization keeps it, as its ``A'A`` rows still hold), and a step that
+the step, plus ``delta I`` until its Cholesky factorization exists), and a step that
 does not lower the l1 merit function ``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of
 what the model predicts is replaced by a shorter one bent towards steepest descent (a
 Levenberg term ``lambda I``, relative to the Hessian's largest entry: at least 1e-4 and
@@ -192,26 +191,21 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     released = np.zeros(len(values), dtype=bool)  # let go in this step
     diagonal = np.diag_indices(len(x))
     limit = 2 * len(values) + 2
-    factored = None  # the working set the factorization was made with
     for attempt in range(limit):
         last = attempt == limit - 1  # no more changes of the working set: its step stands
         working = np.flatnonzero(held)
         a = np.vstack([point.equality_jacobian, jacobian[working]])
         c = np.concatenate([point.equalities, values[working]])
-        # The convexifying rho a'a of constraints that stay in the working set does not change
-        # the step (a dx is fixed there): a working set that only grew keeps the factorization.
-        if factored is None or not np.isin(factored, working).all():
-            rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
-            matrix = hessian + rho * a.T @ a
-            gradient = point.gradient + rho * a.T @ c
-            while True:
-                shifted = matrix.copy()
-                shifted[diagonal] += delta + levenberg * size
-                factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
-                if info == 0:
-                    break
-                delta = max(1e-10 * size, 10.0 * delta)
-            factored = working
+        rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
+        matrix = hessian + rho * a.T @ a
+        gradient = point.gradient + rho * a.T @ c
+        while True:
+            shifted = matrix.copy()
+            shifted[diagonal] += delta + levenberg * size
+            factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
+            if info == 0:
+                break
+            delta = max(1e-10 * size, 10.0 * delta)
         solved, _ = _potrs(factor, np.column_stack([gradient, a.T]), lower=False)
         inverse_g, inverse_a = solved[:, 0], solved[:, 1:]
         schur, right = a @ inverse_a, a @ inverse_g - c
