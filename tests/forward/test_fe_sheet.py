@@ -93,6 +93,31 @@ def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypat
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_bridges_time_step_tries_krylov_only_where_newton_fails() -> None:
+    """A sanity check of the bridge's solver at a time step, on a stand-in for the engine:
+    Newton first, Krylov-accelerated Newton only where Newton fails, nothing more once one
+    converges, and a step that both fail is a failed step (the bridge then halves it)."""
+
+    class Engine:
+        def __init__(self, converging: set[str]) -> None:
+            self.converging, self.tried, self.now = converging, [], ""
+
+        def algorithm(self, name: str, *options: str) -> None:
+            self.now = name
+
+        def analyze(self, steps: int, dt: float) -> int:
+            self.tried.append(self.now)
+            return 0 if self.now in self.converging else -3
+
+    model = object.__new__(fe_sheet._SheetModel)
+    for converging, tried, converged in [({"Newton", "KrylovNewton"}, ["Newton"], True),
+                                         ({"KrylovNewton"}, ["Newton", "KrylovNewton"], True),
+                                         (set(), ["Newton", "KrylovNewton"], False)]:
+        model.ops = Engine(converging)
+        assert model._solve(lambda: model.ops.analyze(1, 0.1), fe_sheet.BRIDGE_ALGORITHMS) is converged
+        assert model.ops.tried == tried
+
+
 def _bridged_once_at(strain: float, monkeypatch) -> list:  # -> the bridges' ends (strain, force)
     """Make the static path stop once where the grip passes ``strain`` (every step from
     there fails until a transient bridge has run), as at a stop of a real run."""

@@ -210,8 +210,8 @@ def tilt_bounds(f: Array, y: Array, w: Array, outline: Array) -> tuple[Array, Ar
     that side. Points with ``w = 0`` (the ribbon's ends, on the outline) set no bound. A
     dense outline (a large target's boundary) is taken at every few points, at most
     ``OUTLINE_POINTS``: the curve between moves by a sagitta far below a micrometre. The
-    edges each point's level crosses are found among the edges sorted by level, not by
-    measuring every edge against every point.
+    lifted points are sorted by level, so that the points whose level an edge crosses are
+    one run of them, found by bisection, not by measuring every edge against every point.
     """
     start = outline[:: -(-len(outline) // OUTLINE_POINTS)]
     end = np.roll(start, -1, axis=0)
