@@ -93,10 +93,11 @@ def test_a_run_that_does_not_converge_gives_no_shape(tmp_path, capsys, monkeypat
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_bridges_time_step_tries_krylov_only_where_newton_fails() -> None:
-    """A sanity check of the bridge's solver at a time step, on a stand-in for the engine:
-    Newton first, Krylov-accelerated Newton only where Newton fails, nothing more once one
-    converges, and a step that both fail is a failed step (the bridge then halves it)."""
+def test_a_step_tries_each_algorithm_in_turn_until_one_converges() -> None:
+    """A sanity check of the engine's step (the static path's and the bridge's time
+    steps), on a stand-in for the engine: the algorithms in the order given, nothing more
+    once one converges, and a step that all fail is a failed step (then halved)."""
+    from kiri_inverse.forward.fe import ALGORITHMS
 
     class Engine:
         def __init__(self, converging: set[str]) -> None:
@@ -109,13 +110,16 @@ def test_a_bridges_time_step_tries_krylov_only_where_newton_fails() -> None:
             self.tried.append(self.now)
             return 0 if self.now in self.converging else -3
 
+    names = [algorithm[0] for algorithm in ALGORITHMS]
     model = object.__new__(fe_sheet._SheetModel)
-    for converging, tried, converged in [({"Newton", "KrylovNewton"}, ["Newton"], True),
-                                         ({"KrylovNewton"}, ["Newton", "KrylovNewton"], True),
-                                         (set(), ["Newton", "KrylovNewton"], False)]:
+    for converging, tried, converged in [(set(names), names[:1], True), ({names[-1]}, names, True),
+                                         (set(), names, False)]:
         model.ops = Engine(converging)
-        assert model._solve(lambda: model.ops.analyze(1, 0.1), fe_sheet.BRIDGE_ALGORITHMS) is converged
+        assert model._solve(lambda: model.ops.analyze(1, 0.1), ALGORITHMS) is converged
         assert model.ops.tried == tried
+    model.ops = Engine(set())
+    assert not model._solve(lambda: model.ops.analyze(1, 0.1), fe_sheet.BRIDGE_ALGORITHMS)
+    assert model.ops.tried == [algorithm[0] for algorithm in fe_sheet.BRIDGE_ALGORITHMS]
 
 
 def _bridged_once_at(strain: float, monkeypatch) -> list:  # -> the bridges' ends (strain, force)

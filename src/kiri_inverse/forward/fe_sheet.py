@@ -55,15 +55,14 @@ HALVINGS = 10
 #: over how long (s), every node's mass on each degree of freedom (N s^2 / mm), the
 #: mass-proportional damping (1 / s), Newmark's gamma and beta (dissipative: the average
 #: acceleration, 0.5 and 0.25, ran away), the solution algorithm, its tolerance on the
-#: displacement increment (mm) and its iterations at a time step (Newton to 1e-6, and
-#: where it fails Krylov-accelerated Newton, before the time step is halved: at the
-#: circle's stop at 0.240 on the way to 0.25, Newton took 134 time steps (50 tries more
-#: failed) and 2462 iterations, Krylov-accelerated Newton alone 674 (370 failed) and
-#: 22425, over three times the CPU, to the same end within 2e-8 of the clamps' force;
-#: Krylov after Newton saved none of Newton's failed tries there, at 1550 iterations, but
-#: plain Newton to 1e-8 had failed at every other step where the square's path stopped,
-#: with the tabs before the necked ones, and Krylov had not; a tolerance of 1e-5 was no
-#: faster than 1e-6; the static path after a bridge converges to
+#: displacement increment (mm) and its iterations at a time step (Krylov-accelerated
+#: Newton to 1e-6: plain Newton to 1e-8 failed at every other step where the square's
+#: path stopped, with the tabs before the necked ones; Newton to 1e-6 first, Krylov
+#: where it failed, took a third of the CPU at the circle's stop at 0.240 (134 time steps
+#: and 4012 iterations against 674 and 22425, the same end within 2e-8 of the clamps'
+#: force) but had not ended the spheroid's Eq. 4 design after 35 minutes, where Krylov
+#: alone had taken 23 beside other runs; a tolerance of 1e-5 was no faster than 1e-6;
+#: the static path after a bridge converges to
 #: :data:`~kiri_inverse.forward.fe.TOLERANCE` again), the
 #: first, the shortest and the longest time step (s), how much longer the step after one
 #: that converges is (1.5: a doubled step failed every other time), the largest move of
@@ -71,7 +70,7 @@ HALVINGS = 10
 #: bridge gives up, and the static path's first step after it (a share of the nominal step).
 BRIDGES, BRIDGE_TRAVEL, BRIDGE_RAMP, AFTER_BRIDGE = 8, 0.25, 0.02, 1 / 16
 BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK = 1e-6, 1e3, (0.6, 0.3025)
-BRIDGE_ALGORITHMS, BRIDGE_TOLERANCE, BRIDGE_ITERATIONS = (("Newton",), ("KrylovNewton",)), 1e-6, 30
+BRIDGE_ALGORITHMS, BRIDGE_TOLERANCE, BRIDGE_ITERATIONS = (("KrylovNewton",),), 1e-6, 30
 BRIDGE_FIRST, BRIDGE_SHORTEST, BRIDGE_LONGEST, BRIDGE_GROWTH = 1e-3, 1e-9, 64.0, 1.5
 BRIDGE_SETTLED, BRIDGE_STEPS = 1e-5, 800
 
