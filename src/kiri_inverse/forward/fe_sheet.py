@@ -60,8 +60,9 @@ HALVINGS = 10
 #: path stopped, with the tabs before the necked ones; Newton to 1e-6 first, Krylov
 #: where it failed, took a third of the CPU at the circle's stop at 0.240 (134 time steps
 #: and 4012 iterations against 674 and 22425, the same end within 2e-8 of the clamps'
-#: force) but had not ended the spheroid's Eq. 4 design after 35 minutes, where Krylov
-#: alone had taken 23 beside other runs; a tolerance of 1e-5 was no faster than 1e-6;
+#: force), but on the spheroid's Eq. 4 design its second bridge did not settle (the run
+#: gave up at 0.2918 after 36 minutes), where Krylov alone carried it past three stops
+#: to 0.30 in 23 minutes beside other runs; a tolerance of 1e-5 was no faster than 1e-6;
 #: the static path after a bridge converges to
 #: :data:`~kiri_inverse.forward.fe.TOLERANCE` again), the
 #: first, the shortest and the longest time step (s), how much longer the step after one
