@@ -217,22 +217,22 @@ def tilt_bounds(f: Array, y: Array, w: Array, outline: Array) -> tuple[Array, Ar
     end = np.roll(start, -1, axis=0)
     span = float(np.ptp(start[:, 0]))
     ribbon, point = np.nonzero(w > 1e-9 * span)  # the lifted points
-    level = y[ribbon, point]
-    order = np.argsort(level, kind="stable")
+    levels = y[ribbon, point]
+    order = np.argsort(levels, kind="stable")
+    ranked = levels[order]
     # Edge e is crossed by the levels in [min y, max y) of its ends: a run of the sorted levels.
-    first = np.searchsorted(level[order], np.minimum(start[:, 1], end[:, 1]), side="left")
-    count = np.searchsorted(level[order], np.maximum(start[:, 1], end[:, 1]), side="left") - first
+    first = np.searchsorted(ranked, np.minimum(start[:, 1], end[:, 1]), side="left")
+    count = np.searchsorted(ranked, np.maximum(start[:, 1], end[:, 1]), side="left") - first
     edge = np.repeat(np.arange(len(start)), count)
     crossing = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
-    i, level = ribbon[crossing], level[crossing]
+    i, level, lift = ribbon[crossing], levels[crossing], w[ribbon[crossing], point[crossing]]
     a, b = start[edge], end[edge]
     x = a[:, 0] + (level - a[:, 1]) / (b[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0])  # where they cross
-    reach_w = w[i, point[crossing]]
     bounds = np.ones((2, len(f)))
     for side, sign in enumerate((1.0, -1.0)):
         reach = sign * (x - f[i])
         room = np.where(reach >= -1e-9 * span, np.maximum(reach, 0.0), np.inf)
-        np.minimum.at(bounds[side], i, room / reach_w)
+        np.minimum.at(bounds[side], i, room / lift)
     return bounds[0], bounds[1]
 
 
