@@ -220,3 +220,39 @@ def test_the_square_reaches_the_papers_strain_with_every_ribbon_buckled_at_once(
     assert run.path.strains[-1] == pytest.approx(0.65)
     assert run.path.flat_at(0.65 / 4) == 0 and run.buckled.all()
     assert run.vertices[:, 2].min() > -1e-6 and run.force < 1.0
+
+
+def _fe_ribbon_ends(monkeypatch):
+    """scripts/fe_ribbon_ends.py as a module."""
+    import importlib.util
+    import sys
+
+    spec = importlib.util.spec_from_file_location("fe_ribbon_ends", ROOT / "scripts" / "fe_ribbon_ends.py")
+    module = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, "fe_ribbon_ends", module)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.slow
+def test_the_squares_ribbons_end_as_pinned_elastica_and_the_ends_table_is_shipped(monkeypatch) -> None:
+    """The paper's square on the fe model's static path at 0.30: every ribbon buckled, and
+    each ends as the pinned elastica of its own k, against the closed forms: its end force
+    within 20 % of ``4 EI K^2 / L^2`` (a clamped strip's is 4 times it), its end moment
+    under a sixth of a clamped strip's ``EI 8 k K / L`` and its end element's angle to the
+    chord within 5 % of the pinned elastica's at the same nodes (a clamped strip's: 0.38
+    of it). A ring that cannot twist (its torsion and out-of-plane bending 10^3 times
+    stiffer) clamps the roots, and the readout then nears the clamped strip's closed
+    forms: force 3.98 times the pinned elastica's, moment 1.03 times the clamped strip's,
+    angle 0.45 times the pinned elastica's (the medians; each caught). And
+    outputs/fe-ribbon-ends.md holds every sheet's rows as the script makes them now."""
+    script = _fe_ribbon_ends(monkeypatch)
+    square, *others = (script.measure(*sheet) for sheet in script.SHEETS)
+    assert square["buckled"] == square["ribbons"] == 37
+    assert abs(np.median(square["force"]) - 1.0) < 0.2
+    assert np.median(square["moment"]) < 1.0 / 6.0
+    assert abs(np.median(square["angle"]) - 1.0) < 0.05
+    shipped = (ROOT / "outputs" / "fe-ribbon-ends.md").read_text().splitlines()
+    for measured in (square, *others):
+        for row in script.rows(measured):
+            assert row in shipped

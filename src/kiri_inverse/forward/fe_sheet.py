@@ -160,6 +160,28 @@ class _SheetModel(_Model):
 
 
 @dataclass(frozen=True)
+class RibbonEnds:
+    """How each ribbon's free part ends at the last strain, the mean of its two ends: what
+    tells a pinned end (no moment, the elastica's end angle ``2 asin k``) from a clamped one
+    (the moment ``EI 8 k K / L`` of a clamped strip, no angle).
+
+    Attributes
+    ----------
+    force : (q,) float
+        The magnitude of the force on the end (N) (the pinned elastica's ``4 EI K^2 / L^2``;
+        a clamped strip's is 4 times that).
+    moment : (q,) float
+        The out-of-plane bending moment there (N mm, its magnitude).
+    angle : (q,) float
+        The end element's angle to the ribbon's chord (rad).
+    """
+
+    force: Array
+    moment: Array
+    angle: Array
+
+
+@dataclass(frozen=True)
 class Simulation:
     """What the finite-element run gives.
 
@@ -171,6 +193,8 @@ class Simulation:
         strain, reaction between the clamps, flat ribbons and the upper edge's sag.
     nodes, elements : int
         The model's size.
+    ends : RibbonEnds
+        How each ribbon ends (in the order of ``predicted.stations``).
 
     The strains where the static path stopped and a damped transient carried the sheet on
     (:meth:`_SheetModel.bridge`) are ``predicted.snaps``; the step after each is the
@@ -180,6 +204,7 @@ class Simulation:
     predicted: Predicted
     nodes: int
     elements: int
+    ends: RibbonEnds
 
 
 @dataclass(frozen=True)
@@ -191,6 +216,7 @@ class _Layout:
     outer: Array  # the outline's points beside them (m, 2)
     ribbons: list[list[int]]  # each ribbon's nodes from its low-y root to its high-y one
     free: list[tuple[int, int]]  # where each ribbon's free part starts and ends in that list
+    end_elements: list[tuple[int, int]]  # each ribbon's first and last free element
     lengths: Array  # each ribbon's free (cut) length
     stations: Array
 
@@ -244,7 +270,7 @@ def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbons: Ribb
     node_of = {round(float(p), 9): tag for p, tag in zip(params, ring, strict=True)}
     ribbon_section = section(ribbon_width, material)
     link = (ribbon_section[0], ribbon_section[1] * RIGID, ribbon_section[2] * RIGID, *ribbon_section[3:])
-    ribbons, free = [], []
+    ribbons, free, end_elements = [], [], []
     lengths = high_in - low_in
     for (p_lo, p_hi), u, lo, side, length in zip(roots, stations, low_in, pop, lengths, strict=True):
         s = np.linspace(0.0, 1.0, segments + 1)
@@ -253,10 +279,11 @@ def _lay_out(model: _SheetModel, boundary: Array, stations: Array, ribbons: Ribb
         root_lo, root_hi = node_of[round(float(p_lo), 9)], node_of[round(float(p_hi), 9)]
         model.beam(root_lo, strip[0], link)
         model.chain(strip, ribbon_section)
+        end_elements.append((model.elements - segments + 1, model.elements))
         model.beam(strip[-1], root_hi, link)
         ribbons.append([root_lo, *strip, root_hi])
         free.append((1, len(strip)))
-    return _Layout(ring, ring_points, outer, ribbons, free, lengths, stations)
+    return _Layout(ring, ring_points, outer, ribbons, free, end_elements, lengths, stations)
 
 
 def simulate(
@@ -371,7 +398,8 @@ def simulate(
         sags.append(_sag(model, layout))
     path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
     predicted = _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path)
-    simulation = Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements)
+    simulation = Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements,
+                            ends=_ribbon_ends(model, layout))
     ops.wipe()
     return simulation
 
@@ -386,6 +414,28 @@ def _rises(model: _Model, layout: _Layout) -> tuple[Array, Array]:
         offsets.append(middle - 0.5 * (ends[0] + ends[1]))
     offsets = np.array(offsets)
     return np.linalg.norm(offsets, axis=1), offsets
+
+
+def _ribbon_ends(model: _Model, layout: _Layout) -> RibbonEnds:
+    """:class:`RibbonEnds` of the sheet as it stands. ``localForce`` of a 3D beam is ``N,
+    Vy, Vz, T, My, Mz`` at its first node, then at its second; ``My`` bends it out of the
+    sheet (about its soft axis, :func:`~kiri_inverse.forward.fe.section`)."""
+    ops = model.ops
+    force, moment, angle = [], [], []
+    for tags, (first, last), elements in zip(layout.ribbons, layout.free, layout.end_elements, strict=True):
+        chord = model.position(tags[last]) - model.position(tags[first])
+        chord /= np.linalg.norm(chord)
+        ends = []
+        for element, at, beside in ((elements[0], 0, (first, first + 1)), (elements[1], 6, (last - 1, last))):
+            local = np.asarray(ops.eleResponse(element, "localForce"), dtype=float)[at:at + 6]
+            along = model.position(tags[beside[1]]) - model.position(tags[beside[0]])
+            turn = np.arccos(np.clip(along @ chord / np.linalg.norm(along), -1.0, 1.0))
+            ends.append((np.linalg.norm(local[:3]), abs(local[4]), turn))
+        f, m, a = np.mean(ends, axis=0)
+        force.append(f)
+        moment.append(m)
+        angle.append(a)
+    return RibbonEnds(force=np.array(force), moment=np.array(moment), angle=np.array(angle))
 
 
 def _sag(model: _Model, layout: _Layout) -> float:

@@ -1,0 +1,141 @@
+"""How the fe model's ribbons end, and why its grip force is not the mechanics model's.
+
+    python scripts/fe_ribbon_ends.py [--out outputs/fe-ribbon-ends.md]
+
+The fe sheet's ribbons are joined rigidly to a boundary ribbon that can twist; the
+mechanics model's are pinned elastica. For the paper's three basic precursors on the fe
+model's static path (the square 60 mm at 0.30, the circle 60 mm at 0.20, the paper-like
+biconcave sheet at 1.0 with 0.75 mm ribbons; short of the strains where the square's and
+the circle's paths stop), each buckled ribbon's ends (``fe_sheet.RibbonEnds``) against
+the closed forms at its own k (from its chord ratio):
+
+- the end force over the pinned elastica's ``4 EI K^2 / L^2`` (a clamped strip's is 4);
+- the out-of-plane moment at the end over a clamped strip's ``EI 8 k K / L`` (pinned: 0);
+- the end element's angle to the chord over the pinned elastica's, sampled at the same
+  nodes (``core.elastica.ribbon``; a clamped strip's end is parallel to its chord, and
+  its end element's angle is that of the pinned elastica of half its length from its
+  midpoint).
+
+Then the two models at the same strain: the ribbons' median k, how much they are
+shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics. Writes
+both tables as Markdown.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+from scipy.special import ellipk
+
+from kiri_inverse.core.elastica import chord_ratio, ribbon
+from kiri_inverse.fabrication.material import material
+from kiri_inverse.fabrication.pattern import make_pattern
+from kiri_inverse.fabrication.ribbons import Ribbons
+from kiri_inverse.fabrication.sheet import default_tabs
+from kiri_inverse.forward import fe_sheet
+from kiri_inverse.forward.affine import Predicted
+from kiri_inverse.forward.mechanics import solve
+from kiri_inverse.forward.primitives import paper_biconcave, precursor_outline
+
+ROOT = Path(__file__).resolve().parents[1]
+#: The sheets: name, strain, ribbon and boundary ribbon width (mm).
+SHEETS = (("rectangle:60x60", 0.30, 1.5), ("circle:60", 0.20, 1.5),
+          ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.0, 0.75))
+#: A ribbon counts as buckled from this k on (its chord 0.2 % short of its length).
+BUCKLED_K = 0.05
+
+
+def _end_element_angle(length: np.ndarray, k: np.ndarray, segments: int, middle: bool = False) -> np.ndarray:
+    """The angle to the chord of the first of ``segments`` equal elements of the pinned
+    elastica of ``length`` and ``k``; with ``middle``, of the element from its midpoint on:
+    a clamped strip of twice the length, whose end is that midpoint (its full wave is two
+    such half-waves)."""
+    _, y, w = ribbon(length, k, segments + 1)
+    a, b = (segments // 2, segments // 2 + 1) if middle else (0, 1)
+    return np.arctan2(np.abs(w[:, b] - w[:, a]), y[:, b] - y[:, a])
+
+
+def measure(name: str, eps: float, width: float) -> dict:
+    """One sheet's figures: each buckled ribbon's end force, moment and angle over the
+    closed forms (``force``, ``moment``, ``angle``), the count of ribbons and of buckled
+    ones, and the fe and the mechanics models' median k, shortening and grip force."""
+    pet = material()
+    pattern = make_pattern(precursor_outline(name), width, width)
+    ribbons = Ribbons(pet, width, width)
+    run = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, default_tabs(pattern.boundary, width),
+                            bridges=0)
+    shape, ends = run.predicted, run.ends
+    mechanics = solve(pattern.boundary, pattern.stations, eps, ribbons).predicted
+    ei = pet.young_modulus * 1e3 * width * pet.thickness**3 / 12.0
+    length, k = shape.lengths, shape.moduli
+    big_k = ellipk(k * k)
+    buckled = k >= BUCKLED_K
+    pinned = _end_element_angle(length, k, fe_sheet.SEGMENTS)
+    with np.errstate(divide="ignore", invalid="ignore"):  # a flat ribbon's (k = 0), not kept
+        ratios = {"force": ends.force / (4.0 * ei * big_k**2 / length**2),
+                  "moment": ends.moment / (ei * 8.0 * k * big_k / length),
+                  "angle": ends.angle / pinned,
+                  "clamped_angle": _end_element_angle(length / 2.0, k, fe_sheet.SEGMENTS // 2, True) / pinned}
+
+    def shortening(p: Predicted) -> float:
+        return float(np.sum(p.lengths * (1.0 - chord_ratio(p.moduli))))
+
+    return {
+        "name": name, "eps": eps, "ribbons": len(k), "buckled": int(buckled.sum()),
+        **{key: ratio[buckled] for key, ratio in ratios.items()},
+        "k": (float(np.median(k)), float(np.median(mechanics.moduli))),
+        "shortening": (shortening(shape), shortening(mechanics)),
+        "pull": (shape.force, mechanics.force),
+    }
+
+
+def rows(measured: dict) -> tuple[str, str]:
+    """The two tables' rows of one sheet's figures (:func:`measure`)."""
+    m = measured
+    cells = [f"{np.median(m[key]):.3f} ({m[key].min():.3f} to {m[key].max():.3f})"
+             for key in ("force", "moment", "angle")]
+    (k_fe, k_mech), (short_fe, short_mech), (pull_fe, pull_mech) = m["k"], m["shortening"], m["pull"]
+    return (f"| {m['name']} | {m['eps']:.2f} | {m['buckled']} of {m['ribbons']} | " + " | ".join(cells) + " |",
+            f"| {m['name']} | {m['eps']:.2f} | {k_fe:.3f} / {k_mech:.3f} | {short_fe:.2f} / {short_mech:.2f} mm "
+            f"({short_fe / short_mech:.2f}) | {pull_fe:.4f} / {pull_mech:.4f} N ({pull_fe / pull_mech:.2f}) |")
+
+
+def table(rows: list[tuple[str, str]], clamped: tuple[float, float]) -> str:
+    return "\n".join([
+        "# How the fe model's ribbons end",
+        "",
+        "Made by `python scripts/fe_ribbon_ends.py`: the paper's basic precursors on the fe model's static path. "
+        f"Each buckled ribbon (k >= {BUCKLED_K:g}) at its own k, median (range):",
+        "",
+        "| sheet | strain | buckled | end force / pinned elastica's | end moment / clamped strip's | "
+        "end angle / pinned elastica's |",
+        "| --- | --- | --- | --- | --- | --- |",
+        *(ends for ends, _ in rows),
+        "",
+        f"A pinned end reads 1, 0 and 1; a clamped one 4, 1 and {clamped[0]:.3f} to {clamped[1]:.3f} "
+        "(its end element's angle at these nodes and k: its end is parallel to the chord).",
+        "",
+        "The fe and the mechanics models at the same strain (fe / mechanics, and their ratio):",
+        "",
+        "| sheet | strain | median k | ribbons shortened, sum L (1 - r) | grip force |",
+        "| --- | --- | --- | --- | --- |",
+        *(pull for _, pull in rows),
+        "",
+    ])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "fe-ribbon-ends.md")
+    args = parser.parse_args()
+    measured = [measure(*sheet) for sheet in SHEETS]
+    clamped = np.concatenate([m["clamped_angle"] for m in measured])
+    text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())))
+    print(text)
+    args.out.write_text(text)
+
+
+if __name__ == "__main__":
+    main()
