@@ -16,7 +16,8 @@ the closed forms at its own k (from its chord ratio):
   its end element's angle is that of the pinned elastica of half its length from its
   midpoint).
 
-Then the two models at the same strain: the ribbons' median k, how much they are
+Then the two models at the same strain: how far the outline's upper edge has come down
+at the first ribbon and at the middle one, the ribbons' median k, how much they are
 shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics. Writes
 both tables as Markdown.
 """
@@ -30,8 +31,9 @@ import numpy as np
 from scipy.special import ellipk
 
 from kiri_inverse.core.elastica import chord_ratio, ribbon
+from kiri_inverse.core.geometry import chords
 from kiri_inverse.fabrication.material import material
-from kiri_inverse.fabrication.pattern import make_pattern
+from kiri_inverse.fabrication.pattern import Pattern, make_pattern
 from kiri_inverse.fabrication.ribbons import Ribbons
 from kiri_inverse.fabrication.sheet import default_tabs
 from kiri_inverse.forward import fe_sheet
@@ -88,7 +90,18 @@ def measure(name: str, eps: float, width: float) -> dict:
         "k": (float(np.median(k)), float(np.median(mechanics.moduli))),
         "shortening": (shortening(shape), shortening(mechanics)),
         "pull": (shape.force, mechanics.force),
+        "drop": (_drop(shape, pattern), _drop(mechanics, pattern)),
     }
+
+
+def _drop(shape: Predicted, pattern: Pattern) -> tuple[float, float]:
+    """How far the outline's upper edge has come down (mm) at the first ribbon and at the
+    middle one: the flat outline's upper crossing at the ribbon's station, less the
+    ribbon's upper end's y (both in the design frame, centred on the outline)."""
+    _, high = chords(pattern.boundary, np.sort(pattern.stations))
+    flat = high - 0.5 * (pattern.boundary[:, 1].max() + pattern.boundary[:, 1].min())
+    come_down = flat - shape.ribbons[:, -1, 1]
+    return float(come_down[0]), float(come_down[len(come_down) // 2])
 
 
 def rows(measured: dict) -> tuple[str, str]:
@@ -97,8 +110,10 @@ def rows(measured: dict) -> tuple[str, str]:
     cells = [f"{np.median(m[key]):.3f} ({m[key].min():.3f} to {m[key].max():.3f})"
              for key in ("force", "moment", "angle")]
     (k_fe, k_mech), (short_fe, short_mech), (pull_fe, pull_mech) = m["k"], m["shortening"], m["pull"]
+    (end_fe, middle_fe), (end_mech, middle_mech) = m["drop"]
     return (f"| {m['name']} | {m['eps']:.2f} | {m['buckled']} of {m['ribbons']} | " + " | ".join(cells) + " |",
-            f"| {m['name']} | {m['eps']:.2f} | {k_fe:.3f} / {k_mech:.3f} | {short_fe:.2f} / {short_mech:.2f} mm "
+            f"| {m['name']} | {m['eps']:.2f} | {end_fe:.2f}, {middle_fe:.2f} / {end_mech:.2f}, {middle_mech:.2f} | "
+            f"{k_fe:.3f} / {k_mech:.3f} | {short_fe:.2f} / {short_mech:.2f} mm "
             f"({short_fe / short_mech:.2f}) | {pull_fe:.4f} / {pull_mech:.4f} N ({pull_fe / pull_mech:.2f}) |")
 
 
@@ -119,8 +134,9 @@ def table(rows: list[tuple[str, str]], clamped: tuple[float, float]) -> str:
         "",
         "The fe and the mechanics models at the same strain (fe / mechanics, and their ratio):",
         "",
-        "| sheet | strain | median k | ribbons shortened, sum L (1 - r) | grip force |",
-        "| --- | --- | --- | --- | --- |",
+        "| sheet | strain | upper edge come down at the first ribbon, at the middle one (mm) | median k | "
+        "ribbons shortened, sum L (1 - r) | grip force |",
+        "| --- | --- | --- | --- | --- | --- |",
         *(pull for _, pull in rows),
         "",
     ])
