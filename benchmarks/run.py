@@ -15,6 +15,9 @@ exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
   ``--naive-runs``, so that both see the machine alike): potpourri3d's heat-method
   distance solver built on the whole mesh, and the distance it gives between the
   geodesic's end points;
+- at the largest size, measures the floor in the same run: the fixed costs (the whole
+  command on the smallest target) plus reading the STL and one sort of a key of each
+  corner, in a fresh process between the command's runs (median);
 - prints a table with the ratios and the geodesic errors and writes it as Markdown.
 
 Then it times the mechanics model's solve (:func:`kiri_inverse.forward.mechanics.solve`,
@@ -79,6 +82,25 @@ _NAIVE = textwrap.dedent(
     """
 )
 
+# The least any command must do with a binary STL beyond its fixed costs: read the file
+# and sort one key of each corner (joining the corners needs at least that); prints the
+# seconds of that alone, the interpreter's start and numpy's import left out.
+_FLOOR = textwrap.dedent(
+    """
+    import sys, time
+    start = time.perf_counter()
+    import numpy as np
+    imported = time.perf_counter()
+    data = np.fromfile(sys.argv[1], dtype=np.uint8)
+    count = int(data[80:84].view("<u4")[0])
+    record = np.dtype([("normal", "<f4", 3), ("corners", "<u4", (3, 3)), ("attribute", "<u2")])
+    corners = data[84:].view(record)["corners"].reshape(-1, 3).astype(np.uint64)
+    keys = (corners[:, 0] << np.uint64(32)) ^ (corners[:, 1] << np.uint64(16)) ^ corners[:, 2]
+    np.sort(keys)
+    print(time.perf_counter() - imported, len(keys), count)
+    """
+)
+
 
 def make_target(faces: float, folder: Path) -> tuple[Path, int]:
     from kiri_inverse.forward import primitives as shapes
@@ -121,7 +143,7 @@ def main() -> None:
         folder = Path(tmp)
         for size in args.sizes:
             target, n_faces = make_target(size, folder)
-            walls, peaks, timings, lengths, naive = [], [], [], [], []
+            walls, peaks, timings, lengths, naive, floor = [], [], [], [], [], []
             for run in range(args.runs):
                 report = folder / f"r{run}.json"
                 wall, peak, code = measure([cli, str(target), "-o", str(folder / "o.dxf"), "--report", str(report), "-q"])
@@ -136,6 +158,13 @@ def main() -> None:
                     out = subprocess.run([sys.executable, "-c", _NAIVE, str(target)], capture_output=True, text=True,
                                          check=True)
                     naive.append([float(value) for value in out.stdout.split()])
+                if size == max(args.sizes):  # the floor, interleaved too
+                    out = subprocess.run([sys.executable, "-c", _FLOOR, str(target)], capture_output=True, text=True,
+                                         check=True)
+                    seconds, keys, count = out.stdout.split()
+                    if int(keys) != 3 * int(count):
+                        raise SystemExit(f"the floor read {keys} corners of {count} triangles in {target}")
+                    floor.append(float(seconds))
             steps = {name: statistics.median(t[name] for t in timings) for name in timings[0]}
             row = {
                 "faces": n_faces,
@@ -144,6 +173,8 @@ def main() -> None:
                 "steps": steps,
                 "error": lengths[0] / EXACT - 1.0,
             }
+            if floor:
+                row["read_and_sort"] = statistics.median(floor)
             if naive:
                 build, solve, distance, _ = (statistics.median(column) for column in zip(*naive))
                 row.update(naive_build=build, naive_solve=solve, naive_error=distance / EXACT - 1.0,
@@ -171,6 +202,22 @@ def main() -> None:
                f"{naive / row['wall']:.1f}x | " if naive is not None else "- | - | - | - | ")
             + f"{row['wall'] / row['faces'] * 1e6:.2f} |"
         )
+    largest, smallest = rows[-1], rows[0]
+    if "read_and_sort" in largest and len(rows) > 1:
+        fixed, floor_time = smallest["wall"], smallest["wall"] + largest["read_and_sort"]
+        lines += [
+            "",
+            f"The floor at {largest['faces']} faces: the fixed costs (the whole command on the {smallest['faces']}-face "
+            f"target: Python's start-up, the imports, the fit, the pattern, the files) {fixed:.2f} s, plus reading the "
+            f"STL and one sort of a key of each of its {3 * largest['faces']} corners {largest['read_and_sort']:.3f} s "
+            f"(median of {args.runs}, between the command's runs): "
+            f"{floor_time:.2f} s. End to end is {largest['wall'] / floor_time:.1f} times that.",
+        ]
+        if "naive_build" in largest:
+            goal = largest["naive_build"] / 20.0
+            lines.append(f"20 times as fast as the heat build would be {goal:.2f} s end to end: "
+                         + (f"less than the fixed costs alone ({fixed:.2f} s)." if goal < fixed else
+                            f"{goal / floor_time:.1f} times the floor."))
     lines += [
         "",
         f"`kiri-inverse --help`: {statistics.median(help_times):.3f} s (median of 5).",
