@@ -18,13 +18,16 @@ the closed forms at its own k (from its chord ratio):
 
 Then the two models at the same strain: how far the outline's upper edge has come down
 at the first ribbon and at the middle one, the ribbons' median k, how much they are
-shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics. Writes
-both tables as Markdown.
+shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics. Last,
+on the square, the mechanics model with its boundary's lateral-torsional cap scaled (and
+none) beside the fe sheet as cut and with its boundary ribbon held in the plane. Writes
+the tables as Markdown.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
@@ -104,6 +107,40 @@ def _drop(shape: Predicted, pattern: Pattern) -> tuple[float, float]:
     return float(come_down[0]), float(come_down[len(come_down) // 2])
 
 
+#: The boundary ribbon's lateral-torsional cap: the square at these strains, the mechanics
+#: model with its cap scaled by these (inf: none) beside the fe sheet as cut and, where its
+#: static path gets there, with its boundary ribbon held in the plane.
+CAP_STRAINS, CAPS, PLANAR_UP_TO = (0.12, 0.30), (1.0, 2.0, 4.0, 8.0, math.inf), 0.12
+
+
+def cap_shapes(eps: float, name: str = SHEETS[0][0], width: float = SHEETS[0][2]) -> dict[str, Predicted]:
+    """The cap table's shapes at ``eps``, by their labels: the mechanics model at each cap,
+    the fe sheet as cut and (up to ``PLANAR_UP_TO``) with its boundary ribbon in the plane."""
+    pattern = make_pattern(precursor_outline(name), width, width)
+    ribbons = Ribbons(material(), width, width)
+    tabs = default_tabs(pattern.boundary, width)
+    shapes = {(f"mechanics, cap x {cap:g}" if np.isfinite(cap) else "mechanics, no cap"):
+              solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted for cap in CAPS}
+    shapes["fe, as cut"] = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs,
+                                             bridges=0).predicted
+    if eps <= PLANAR_UP_TO:
+        shapes["fe, boundary ribbon held in the plane"] = fe_sheet.simulate(
+            pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=True).predicted
+    return shapes
+
+
+def cap_rows(eps: float, shapes: dict[str, Predicted]) -> list[str]:
+    """The cap table's rows at ``eps``: each shape's grip force, median k and how far the
+    upper edge has come down (:func:`_drop`)."""
+    pattern = make_pattern(precursor_outline(SHEETS[0][0]), SHEETS[0][2], SHEETS[0][2])
+    lines = []
+    for label, shape in shapes.items():
+        end, middle = _drop(shape, pattern)
+        lines.append(f"| {eps:.2f} | {label} | {shape.force:.4f} | {np.median(shape.moduli):.3f} | "
+                     f"{end:.2f}, {middle:.2f} |")
+    return lines
+
+
 def rows(measured: dict) -> tuple[str, str]:
     """The two tables' rows of one sheet's figures (:func:`measure`)."""
     m = measured
@@ -117,7 +154,7 @@ def rows(measured: dict) -> tuple[str, str]:
             f"({short_fe / short_mech:.2f}) | {pull_fe:.4f} / {pull_mech:.4f} N ({pull_fe / pull_mech:.2f}) |")
 
 
-def table(rows: list[tuple[str, str]], clamped: tuple[float, float]) -> str:
+def table(rows: list[tuple[str, str]], clamped: tuple[float, float], caps: list[str]) -> str:
     return "\n".join([
         "# How the fe model's ribbons end",
         "",
@@ -139,6 +176,15 @@ def table(rows: list[tuple[str, str]], clamped: tuple[float, float]) -> str:
         "| --- | --- | --- | --- | --- | --- |",
         *(pull for _, pull in rows),
         "",
+        f"The square ({SHEETS[0][0]}): the mechanics model with its boundary's lateral-torsional cap on the in-plane "
+        "moment scaled, beside the fe sheet as cut and with its boundary ribbon held in the plane (free to twist; "
+        f"its static path stops short of 0.30):",
+        "",
+        "| strain | model | grip force (N) | median k | upper edge come down at the first ribbon, at the middle one "
+        "(mm) |",
+        "| --- | --- | --- | --- | --- |",
+        *caps,
+        "",
     ])
 
 
@@ -148,7 +194,8 @@ def main() -> None:
     args = parser.parse_args()
     measured = [measure(*sheet) for sheet in SHEETS]
     clamped = np.concatenate([m["clamped_angle"] for m in measured])
-    text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())))
+    caps = [row for eps in CAP_STRAINS for row in cap_rows(eps, cap_shapes(eps))]
+    text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())), caps)
     print(text)
     args.out.write_text(text)
 

@@ -256,3 +256,25 @@ def test_the_squares_ribbons_end_as_pinned_elastica_and_the_ends_table_is_shippe
     for measured in (square, *others):
         for row in script.rows(measured):
             assert row in shipped
+
+
+@pytest.mark.slow
+def test_the_fe_square_held_in_the_plane_buckles_as_the_mechanics_model_without_its_cap(monkeypatch) -> None:
+    """Two independent models in the limit they share: with its boundary ribbon held in
+    the sheet's plane (it cannot buckle sideways) the fe square at 0.12 has its ribbons'
+    median k within 5 % of the mechanics model's without its lateral-torsional cap
+    (measured 0.202 against 0.209), where the mechanics model with its cap (0.030) and the
+    fe sheet as cut (0.139) are far from it: a ``planar`` that held nothing, or a ``cap``
+    that did not lift the cap, fails. And outputs/fe-ribbon-ends.md holds the cap table's
+    rows as the script makes them now."""
+    script = _fe_ribbon_ends(monkeypatch)
+    shipped = (ROOT / "outputs" / "fe-ribbon-ends.md").read_text().splitlines()
+    for eps in script.CAP_STRAINS:
+        shapes = script.cap_shapes(eps)
+        for row in script.cap_rows(eps, shapes):
+            assert row in shipped
+        if eps == 0.12:
+            k = {label: np.median(shape.moduli) for label, shape in shapes.items()}
+            planar, uncapped = k["fe, boundary ribbon held in the plane"], k["mechanics, no cap"]
+            assert abs(planar / uncapped - 1.0) < 0.05
+            assert k["mechanics, cap x 1"] < 0.5 * uncapped and k["fe, as cut"] < 0.8 * planar

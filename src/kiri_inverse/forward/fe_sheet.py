@@ -299,6 +299,7 @@ def simulate(
     imperfection: float = FE_SHEET_IMPERFECTION,
     samples: int = RIBBON_SAMPLES,
     bridges: int = BRIDGES,
+    planar: bool = False,
 ) -> Simulation:
     """Pull the sheet as cut to strain ``eps`` and return its shape and path.
 
@@ -328,6 +329,10 @@ def simulate(
         How many times the run may bridge a stop of the static path (a step that does
         not converge when halved :data:`HALVINGS` times) by a damped transient
         (:meth:`_SheetModel.bridge`); 0: the static path only.
+    planar : bool
+        Hold the boundary ribbon's centre line in the sheet's plane (z = 0), free to
+        twist: a boundary ribbon that cannot buckle sideways, as the mechanics model's
+        without its cap (``mechanics.solve(..., cap=math.inf)``); for comparisons.
 
     Raises
     ------
@@ -362,6 +367,9 @@ def simulate(
     ops.fix(model.grip, 0, 1, 1, 1, 1, 1)
     for tag in pulled_end:
         ops.rigidLink("beam", model.grip, tag)
+    if planar:
+        for tag in sorted(set(layout.ring) - set(fixed_end) - set(pulled_end)):
+            ops.fix(tag, 0, 0, 1, 0, 0, 0)
     model.pull_force(1, 0.0)
     model.analysis()
 

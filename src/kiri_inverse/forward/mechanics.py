@@ -405,12 +405,15 @@ def solve(
     samples: int = 33,
     iterations: int = 1000,
     solver: str = SOLVERS[0],
+    cap: float = 1.0,
 ) -> Mechanics:
     """Solve the mechanics model of a precursor ``boundary`` with ribbons at ``stations``.
 
     ``boundary`` and ``stations`` are in the same frame (the sheet's, mm). ``start`` is the
     chain's directions to start from (a solution at a nearby strain, :attr:`Mechanics.phi`),
-    by default the affine model's boundary.
+    by default the affine model's boundary. ``cap`` scales the joints' lateral-torsional
+    cap on the boundary's in-plane moment (``math.inf``: none), for comparisons with
+    the fe model (``scripts/fe_ribbon_ends.py``).
 
     The minimizer: with ``solver`` ``"newton"`` (the default), Newton's method
     (:func:`_newton`) from the start (a few iterations from a start near the solution, 8 to
@@ -445,7 +448,7 @@ def solve(
     t = stock.thickness
     boundary_stiffness = young * t * boundary_width**3 / 12.0
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
-    stiffness = (boundary_stiffness, ribbon_stiffness, lateral_stiffness(stock, boundary_width))
+    stiffness = (boundary_stiffness, ribbon_stiffness, cap * lateral_stiffness(stock, boundary_width))
     # The affine model's boundary (as long as the chain), cut again into the chain's equal
     # segments: the default start, and the fallback for a given start that fails (below).
     r = max(1e-3, _affine_r(chain, target))
