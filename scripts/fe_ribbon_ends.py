@@ -94,6 +94,8 @@ def measure(name: str, eps: float, width: float) -> dict:
         "shortening": (shortening(shape), shortening(mechanics)),
         "pull": (shape.force, mechanics.force),
         "drop": (_drop(shape, pattern), _drop(mechanics, pattern)),
+        "caps": [(float(p.force), float(np.median(p.moduli))) for p in
+                 (solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted for cap in SCALES)],
     }
 
 
@@ -111,6 +113,8 @@ def _drop(shape: Predicted, pattern: Pattern) -> tuple[float, float]:
 #: model with its cap scaled by these (inf: none) beside the fe sheet as cut and, where its
 #: static path gets there, with its boundary ribbon held in the plane.
 CAP_STRAINS, CAPS, PLANAR_UP_TO = (0.12, 0.30), (1.0, 2.0, 4.0, 8.0, math.inf), 0.12
+#: And on each sheet at its strain, the mechanics model's cap scaled by these.
+SCALES = (1.0, 2.0, 4.0, 8.0, 16.0, math.inf)
 
 
 def cap_shapes(eps: float, name: str = SHEETS[0][0], width: float = SHEETS[0][2]) -> dict[str, Predicted]:
@@ -141,8 +145,8 @@ def cap_rows(eps: float, shapes: dict[str, Predicted]) -> list[str]:
     return lines
 
 
-def rows(measured: dict) -> tuple[str, str]:
-    """The two tables' rows of one sheet's figures (:func:`measure`)."""
+def rows(measured: dict) -> tuple[str, str, str]:
+    """The three tables' rows of one sheet's figures (:func:`measure`)."""
     m = measured
     cells = [f"{np.median(m[key]):.3f} ({m[key].min():.3f} to {m[key].max():.3f})"
              for key in ("force", "moment", "angle")]
@@ -151,10 +155,12 @@ def rows(measured: dict) -> tuple[str, str]:
     return (f"| {m['name']} | {m['eps']:.2f} | {m['buckled']} of {m['ribbons']} | " + " | ".join(cells) + " |",
             f"| {m['name']} | {m['eps']:.2f} | {end_fe:.2f}, {middle_fe:.2f} / {end_mech:.2f}, {middle_mech:.2f} | "
             f"{k_fe:.3f} / {k_mech:.3f} | {short_fe:.2f} / {short_mech:.2f} mm "
-            f"({short_fe / short_mech:.2f}) | {pull_fe:.4f} / {pull_mech:.4f} N ({pull_fe / pull_mech:.2f}) |")
+            f"({short_fe / short_mech:.2f}) | {pull_fe:.4f} / {pull_mech:.4f} N ({pull_fe / pull_mech:.2f}) |",
+            f"| {m['name']} | {m['eps']:.2f} | {pull_fe:.4f}, {k_fe:.3f} | "
+            + " | ".join(f"{force:.4f}, {k:.3f}" for force, k in m["caps"]) + " |")
 
 
-def table(rows: list[tuple[str, str]], clamped: tuple[float, float], caps: list[str]) -> str:
+def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: list[str]) -> str:
     return "\n".join([
         "# How the fe model's ribbons end",
         "",
@@ -164,7 +170,7 @@ def table(rows: list[tuple[str, str]], clamped: tuple[float, float], caps: list[
         "| sheet | strain | buckled | end force / pinned elastica's | end moment / clamped strip's | "
         "end angle / pinned elastica's |",
         "| --- | --- | --- | --- | --- | --- |",
-        *(ends for ends, _ in rows),
+        *(ends for ends, _, _ in rows),
         "",
         f"A pinned end reads 1, 0 and 1; a clamped one 4, 1 and {clamped[0]:.3f} to {clamped[1]:.3f} "
         "(its end element's angle at these nodes and k: its end is parallel to the chord).",
@@ -174,7 +180,15 @@ def table(rows: list[tuple[str, str]], clamped: tuple[float, float], caps: list[
         "| sheet | strain | upper edge come down at the first ribbon, at the middle one (mm) | median k | "
         "ribbons shortened, sum L (1 - r) | grip force |",
         "| --- | --- | --- | --- | --- | --- |",
-        *(pull for _, pull in rows),
+        *(pull for _, pull, _ in rows),
+        "",
+        "Each sheet's grip force (N) and median k under the fe model, and under the mechanics model with its "
+        "boundary's lateral-torsional cap scaled:",
+        "",
+        "| sheet | strain | fe | " + " | ".join(f"mechanics, cap x {c:g}" if np.isfinite(c) else "mechanics, no cap"
+                                           for c in SCALES) + " |",
+        "| --- | --- | --- |" + " --- |" * len(SCALES),
+        *(scaled for _, _, scaled in rows),
         "",
         f"The square ({SHEETS[0][0]}): the mechanics model with its boundary's lateral-torsional cap on the in-plane "
         "moment scaled, beside the fe sheet as cut and with its boundary ribbon held in the plane (free to twist; "
