@@ -88,7 +88,6 @@ _NAIVE = textwrap.dedent(
 _FLOOR = textwrap.dedent(
     """
     import sys, time
-    start = time.perf_counter()
     import numpy as np
     imported = time.perf_counter()
     data = np.fromfile(sys.argv[1], dtype=np.uint8)
@@ -202,7 +201,7 @@ def main() -> None:
                f"{naive / row['wall']:.1f}x | " if naive is not None else "- | - | - | - | ")
             + f"{row['wall'] / row['faces'] * 1e6:.2f} |"
         )
-    largest, smallest = rows[-1], rows[0]
+    largest, smallest = max(rows, key=lambda row: row["faces"]), min(rows, key=lambda row: row["faces"])
     if "read_and_sort" in largest and len(rows) > 1:
         fixed, floor_time = smallest["wall"], smallest["wall"] + largest["read_and_sort"]
         lines += [

@@ -18,10 +18,11 @@ the closed forms at its own k (from its chord ratio):
 
 Then the two models at the same strain: how far the outline's upper edge has come down
 at the first ribbon and at the middle one, the ribbons' median k, how much they are
-shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics. Last,
-on the square, the mechanics model with its boundary's lateral-torsional cap scaled (and
-none) beside the fe sheet as cut and with its boundary ribbon held in the plane. Writes
-the tables as Markdown.
+shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics; and
+each sheet's grip force and median k under the fe model beside the mechanics model's
+with its boundary's lateral-torsional cap scaled (and none). Last, on the square at two
+strains, the mechanics model so beside the fe sheet as cut and with its boundary ribbon
+held in the plane. Writes the tables as Markdown.
 """
 
 from __future__ import annotations
@@ -50,6 +51,17 @@ SHEETS = (("rectangle:60x60", 0.30, 1.5), ("circle:60", 0.20, 1.5),
           ("biconcave:40x{1:.2f}:{2:.2f}".format(*paper_biconcave()), 1.0, 0.75))
 #: A ribbon counts as buckled from this k on (its chord 0.2 % short of its length).
 BUCKLED_K = 0.05
+#: On each sheet at its strain, the mechanics model with its boundary's lateral-torsional
+#: cap scaled by these (inf: none).
+SCALES = (1.0, 2.0, 4.0, 8.0, 16.0, math.inf)
+#: On the square at these strains, the mechanics model with its cap scaled by these beside
+#: the fe sheet as cut and, where its static path gets there, with its boundary ribbon
+#: held in the plane.
+CAP_STRAINS, CAPS, PLANAR_UP_TO = (0.12, 0.30), (1.0, 2.0, 4.0, 8.0, math.inf), 0.12
+
+
+def _cap_label(cap: float) -> str:
+    return f"mechanics, cap x {cap:g}" if math.isfinite(cap) else "mechanics, no cap"
 
 
 def _end_element_angle(length: np.ndarray, k: np.ndarray, segments: int, middle: bool = False) -> np.ndarray:
@@ -65,7 +77,9 @@ def _end_element_angle(length: np.ndarray, k: np.ndarray, segments: int, middle:
 def measure(name: str, eps: float, width: float) -> dict:
     """One sheet's figures: each buckled ribbon's end force, moment and angle over the
     closed forms (``force``, ``moment``, ``angle``), the count of ribbons and of buckled
-    ones, and the fe and the mechanics models' median k, shortening and grip force."""
+    ones, the fe and the mechanics models' median k, shortening, grip force and upper
+    edge's come-down, and the mechanics model's grip force and median k at each cap of
+    ``SCALES``."""
     pet = material()
     pattern = make_pattern(precursor_outline(name), width, width)
     ribbons = Ribbons(pet, width, width)
@@ -109,22 +123,14 @@ def _drop(shape: Predicted, pattern: Pattern) -> tuple[float, float]:
     return float(come_down[0]), float(come_down[len(come_down) // 2])
 
 
-#: The boundary ribbon's lateral-torsional cap: the square at these strains, the mechanics
-#: model with its cap scaled by these (inf: none) beside the fe sheet as cut and, where its
-#: static path gets there, with its boundary ribbon held in the plane.
-CAP_STRAINS, CAPS, PLANAR_UP_TO = (0.12, 0.30), (1.0, 2.0, 4.0, 8.0, math.inf), 0.12
-#: And on each sheet at its strain, the mechanics model's cap scaled by these.
-SCALES = (1.0, 2.0, 4.0, 8.0, 16.0, math.inf)
-
-
 def cap_shapes(eps: float, name: str = SHEETS[0][0], width: float = SHEETS[0][2]) -> dict[str, Predicted]:
     """The cap table's shapes at ``eps``, by their labels: the mechanics model at each cap,
     the fe sheet as cut and (up to ``PLANAR_UP_TO``) with its boundary ribbon in the plane."""
     pattern = make_pattern(precursor_outline(name), width, width)
     ribbons = Ribbons(material(), width, width)
     tabs = default_tabs(pattern.boundary, width)
-    shapes = {(f"mechanics, cap x {cap:g}" if np.isfinite(cap) else "mechanics, no cap"):
-              solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted for cap in CAPS}
+    shapes = {_cap_label(cap): solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted
+              for cap in CAPS}
     shapes["fe, as cut"] = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs,
                                              bridges=0).predicted
     if eps <= PLANAR_UP_TO:
@@ -185,8 +191,7 @@ def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: 
         "Each sheet's grip force (N) and median k under the fe model, and under the mechanics model with its "
         "boundary's lateral-torsional cap scaled:",
         "",
-        "| sheet | strain | fe | " + " | ".join(f"mechanics, cap x {c:g}" if np.isfinite(c) else "mechanics, no cap"
-                                           for c in SCALES) + " |",
+        "| sheet | strain | fe | " + " | ".join(_cap_label(cap) for cap in SCALES) + " |",
         "| --- | --- | --- |" + " --- |" * len(SCALES),
         *(scaled for _, _, scaled in rows),
         "",
