@@ -21,8 +21,8 @@ at the first ribbon and at the middle one, the ribbons' median k, how much they 
 shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanics; and
 each sheet's grip force and median k under the fe model beside the mechanics model's
 with its boundary's lateral-torsional cap scaled (and none). Last, on the square at two
-strains, the mechanics model so beside the fe sheet as cut and with its boundary ribbon
-held in the plane. Writes the tables as Markdown.
+strains and the circle at one, the mechanics model so beside the fe sheet as cut and with
+its boundary ribbon held in the plane. Writes the tables as Markdown.
 """
 
 from __future__ import annotations
@@ -54,10 +54,12 @@ BUCKLED_K = 0.05
 #: On each sheet at its strain, the mechanics model with its boundary's lateral-torsional
 #: cap scaled by these (inf: none).
 SCALES = (1.0, 2.0, 4.0, 8.0, 16.0, math.inf)
-#: On the square at these strains, the mechanics model with its cap scaled by these beside
-#: the fe sheet as cut and, where its static path gets there, with its boundary ribbon
-#: held in the plane.
-CAP_STRAINS, CAPS, PLANAR_UP_TO = (0.12, 0.30), (1.0, 2.0, 4.0, 8.0, math.inf), 0.12
+#: The square at two strains and the circle at one (name, strain, ribbon width, and
+#: whether the fe sheet's static path gets there with its boundary ribbon held in the
+#: plane): the mechanics model with its cap scaled by ``CAPS`` beside the fe sheet as cut
+#: and so held.
+CAP_CASES = ((SHEETS[0][0], 0.12, 1.5, True), (SHEETS[0][0], 0.30, 1.5, False), (SHEETS[1][0], 0.20, 1.5, True))
+CAPS = (1.0, 2.0, 4.0, 8.0, math.inf)
 
 
 def _cap_label(cap: float) -> str:
@@ -123,9 +125,10 @@ def _drop(shape: Predicted, pattern: Pattern) -> tuple[float, float]:
     return float(come_down[0]), float(come_down[len(come_down) // 2])
 
 
-def cap_shapes(eps: float, name: str = SHEETS[0][0], width: float = SHEETS[0][2]) -> dict[str, Predicted]:
-    """The cap table's shapes at ``eps``, by their labels: the mechanics model at each cap,
-    the fe sheet as cut and (up to ``PLANAR_UP_TO``) with its boundary ribbon in the plane."""
+def cap_shapes(name: str, eps: float, width: float, planar: bool) -> dict[str, Predicted]:
+    """One case's shapes (``CAP_CASES``), by their labels: the mechanics model at each cap
+    of ``CAPS``, the fe sheet as cut and, with ``planar``, with its boundary ribbon held in
+    the plane."""
     pattern = make_pattern(precursor_outline(name), width, width)
     ribbons = Ribbons(material(), width, width)
     tabs = default_tabs(pattern.boundary, width)
@@ -133,20 +136,20 @@ def cap_shapes(eps: float, name: str = SHEETS[0][0], width: float = SHEETS[0][2]
               for cap in CAPS}
     shapes["fe, as cut"] = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs,
                                              bridges=0).predicted
-    if eps <= PLANAR_UP_TO:
+    if planar:
         shapes["fe, boundary ribbon held in the plane"] = fe_sheet.simulate(
             pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=True).predicted
     return shapes
 
 
-def cap_rows(eps: float, shapes: dict[str, Predicted]) -> list[str]:
-    """The cap table's rows at ``eps``: each shape's grip force, median k and how far the
+def cap_rows(name: str, eps: float, width: float, shapes: dict[str, Predicted]) -> list[str]:
+    """One case's rows of the cap table: each shape's grip force, median k and how far the
     upper edge has come down (:func:`_drop`)."""
-    pattern = make_pattern(precursor_outline(SHEETS[0][0]), SHEETS[0][2], SHEETS[0][2])
+    pattern = make_pattern(precursor_outline(name), width, width)
     lines = []
     for label, shape in shapes.items():
         end, middle = _drop(shape, pattern)
-        lines.append(f"| {eps:.2f} | {label} | {shape.force:.4f} | {np.median(shape.moduli):.3f} | "
+        lines.append(f"| {name} | {eps:.2f} | {label} | {shape.force:.4f} | {np.median(shape.moduli):.3f} | "
                      f"{end:.2f}, {middle:.2f} |")
     return lines
 
@@ -195,13 +198,13 @@ def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: 
         "| --- | --- | --- |" + " --- |" * len(SCALES),
         *(scaled for _, _, scaled in rows),
         "",
-        f"The square ({SHEETS[0][0]}): the mechanics model with its boundary's lateral-torsional cap on the in-plane "
+        "The square and the circle: the mechanics model with its boundary's lateral-torsional cap on the in-plane "
         "moment scaled, beside the fe sheet as cut and with its boundary ribbon held in the plane (free to twist; "
-        f"its static path stops short of 0.30):",
+        "the square's static path so stops short of 0.30):",
         "",
-        "| strain | model | grip force (N) | median k | upper edge come down at the first ribbon, at the middle one "
-        "(mm) |",
-        "| --- | --- | --- | --- | --- |",
+        "| sheet | strain | model | grip force (N) | median k | upper edge come down at the first ribbon, at the "
+        "middle one (mm) |",
+        "| --- | --- | --- | --- | --- | --- |",
         *caps,
         "",
     ])
@@ -213,7 +216,7 @@ def main() -> None:
     args = parser.parse_args()
     measured = [measure(*sheet) for sheet in SHEETS]
     clamped = np.concatenate([m["clamped_angle"] for m in measured])
-    caps = [row for eps in CAP_STRAINS for row in cap_rows(eps, cap_shapes(eps))]
+    caps = [row for case in CAP_CASES for row in cap_rows(*case[:3], cap_shapes(*case))]
     text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())), caps)
     print(text)
     args.out.write_text(text)
