@@ -22,7 +22,8 @@ shortened together (``sum L (1 - r)``) and the grip force, each fe over mechanic
 each sheet's grip force and median k under the fe model beside the mechanics model's
 with its boundary's lateral-torsional cap scaled (and none). Last, on the square at two
 strains and the circle at one, the mechanics model so beside the fe sheet as cut and with
-its boundary ribbon held in the plane. Writes the tables as Markdown.
+its boundary ribbon held in the plane; and the biconcave sheet's critical strain under
+the mechanics model so. Writes the tables as Markdown.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ from kiri_inverse.fabrication.ribbons import Ribbons
 from kiri_inverse.fabrication.sheet import default_tabs
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.affine import Predicted
-from kiri_inverse.forward.mechanics import solve
+from kiri_inverse.forward.mechanics import critical_strain, solve
 from kiri_inverse.forward.primitives import paper_biconcave, precursor_outline
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,6 +61,11 @@ SCALES = (1.0, 2.0, 4.0, 8.0, 16.0, math.inf)
 #: and so held.
 CAP_CASES = ((SHEETS[0][0], 0.12, 1.5, True), (SHEETS[0][0], 0.30, 1.5, False), (SHEETS[1][0], 0.20, 1.5, True))
 CAPS = (1.0, 2.0, 4.0, 8.0, math.inf)
+
+
+#: The paper-like biconcave sheet's critical strain (its upper edge straight) under the
+#: mechanics model with its cap scaled by these, bisected in this bracket.
+CRITICAL_CAPS, CRITICAL_BRACKET = (1.0, 4.0, 16.0, math.inf), (1.0, 1.45)
 
 
 def _cap_label(cap: float) -> str:
@@ -154,6 +160,17 @@ def cap_rows(name: str, eps: float, width: float, shapes: dict[str, Predicted]) 
     return lines
 
 
+def critical_row() -> str:
+    """The critical-strain table's row: the biconcave sheet's under the mechanics model at
+    each cap of ``CRITICAL_CAPS``."""
+    name, _, width = SHEETS[2]
+    pattern = make_pattern(precursor_outline(name), width, width)
+    ribbons = Ribbons(material(), width, width)
+    strains = [critical_strain(pattern.boundary, pattern.stations, CRITICAL_BRACKET, ribbons, cap=cap)
+               for cap in CRITICAL_CAPS]
+    return f"| {name} | " + " | ".join(f"{eps:.3f}" for eps in strains) + " |"
+
+
 def rows(measured: dict) -> tuple[str, str, str]:
     """The three tables' rows of one sheet's figures (:func:`measure`)."""
     m = measured
@@ -169,7 +186,7 @@ def rows(measured: dict) -> tuple[str, str, str]:
             + " | ".join(f"{force:.4f}, {k:.3f}" for force, k in m["caps"]) + " |")
 
 
-def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: list[str]) -> str:
+def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: list[str], critical: str) -> str:
     return "\n".join([
         "# How the fe model's ribbons end",
         "",
@@ -207,6 +224,14 @@ def table(rows: list[tuple[str, str, str]], clamped: tuple[float, float], caps: 
         "| --- | --- | --- | --- | --- | --- |",
         *caps,
         "",
+        "The paper-like biconcave sheet's critical strain (where its upper edge turns straight) under the mechanics "
+        "model with its cap scaled (120 chain segments; the fe model's edge turns straight at about 1.10 to 1.12, "
+        "outputs/fe-reference.md):",
+        "",
+        "| sheet | " + " | ".join(_cap_label(cap) for cap in CRITICAL_CAPS) + " |",
+        "| --- |" + " --- |" * len(CRITICAL_CAPS),
+        critical,
+        "",
     ])
 
 
@@ -217,7 +242,7 @@ def main() -> None:
     measured = [measure(*sheet) for sheet in SHEETS]
     clamped = np.concatenate([m["clamped_angle"] for m in measured])
     caps = [row for case in CAP_CASES for row in cap_rows(*case[:3], cap_shapes(*case))]
-    text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())), caps)
+    text = table([rows(m) for m in measured], (float(clamped.min()), float(clamped.max())), caps, critical_row())
     print(text)
     args.out.write_text(text)
 

@@ -415,3 +415,23 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
     ribbons = [int(row[3]) for row in rows[1:]]
     assert ribbons == sorted(ribbons, reverse=True) and ribbons[3] == len(make_pattern(precursor_outline("circle:60"), 1.5, 1.5).stations)
     assert all(float(row[column]) > 0 for row in rows for column in (7, 8, 9, 10))  # the solves' seconds
+
+
+def test_the_cap_tables_critical_strains_are_shipped_and_cap_one_is_the_model_as_it_is(monkeypatch):
+    # A sanity check, not a validation: outputs/fe-ribbon-ends.md's row of the biconcave
+    # sheet's critical strain at each scaled cap is what scripts/fe_ribbon_ends.py makes
+    # now, and a cap of 1 is the model as it is (the same strain as without ``cap``).
+    import importlib.util
+    import sys
+
+    from ..conftest import ROOT
+
+    spec = importlib.util.spec_from_file_location("fe_ribbon_ends", ROOT / "scripts" / "fe_ribbon_ends.py")
+    script = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, "fe_ribbon_ends", script)
+    spec.loader.exec_module(script)
+    row = script.critical_row()
+    assert row in (ROOT / "outputs" / "fe-ribbon-ends.md").read_text().splitlines()
+    pattern = make_pattern(precursor_outline(script.SHEETS[2][0]), 0.75, 0.75)
+    as_it_is = critical_strain(pattern.boundary, pattern.stations, script.CRITICAL_BRACKET, Ribbons(PET, 0.75, 0.75))
+    assert row.split(" | ")[1] == f"{as_it_is:.3f}"  # the cap x 1 column

@@ -618,13 +618,14 @@ def critical_strain(
     ribbons: Ribbons,
     segments: int = 120,
     tolerance: float = 2e-3,
+    cap: float = 1.0,
 ) -> float:
     """The strain past which a concave upper edge is straight: where its sag reaches 0.
 
     Bisects ``bracket`` (strains at which the edge is still concave and no longer is) to
     ``tolerance`` (:func:`kiri_inverse.core.numeric.bisect`), each strain solved once: the
     bracket's ends from the affine start, every other from the solution at the nearest
-    strain solved before it.
+    strain solved before it; ``cap`` as for :func:`solve`.
 
     Raises
     ------
@@ -637,7 +638,7 @@ def critical_strain(
         if eps not in solved:
             near = min(solved, key=lambda done: abs(done - eps), default=None)
             solved[eps] = solve(boundary, stations, eps, ribbons, segments,
-                                start=None if len(solved) < 2 else solved[near].phi)
+                                start=None if len(solved) < 2 else solved[near].phi, cap=cap)
         return solved[eps].sag
 
     low, high = bracket
