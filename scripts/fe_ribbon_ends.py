@@ -29,13 +29,13 @@ the mechanics model so. Writes the tables as Markdown.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 from pathlib import Path
 
 import numpy as np
-from scipy.special import ellipk
 
-from kiri_inverse.core.elastica import chord_ratio, ribbon
+from kiri_inverse.core.elastica import chord_ratio, end_force, peak_curvature, ribbon
 from kiri_inverse.core.geometry import chords
 from kiri_inverse.fabrication.material import material
 from kiri_inverse.fabrication.pattern import Pattern, make_pattern
@@ -43,6 +43,7 @@ from kiri_inverse.fabrication.ribbons import Ribbons
 from kiri_inverse.fabrication.sheet import default_tabs
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.affine import Predicted
+from kiri_inverse.forward.fe import section
 from kiri_inverse.forward.mechanics import critical_strain, solve
 from kiri_inverse.forward.primitives import paper_biconcave, precursor_outline
 
@@ -82,33 +83,52 @@ def _end_element_angle(length: np.ndarray, k: np.ndarray, segments: int, middle:
     return np.arctan2(np.abs(w[:, b] - w[:, a]), y[:, b] - y[:, a])
 
 
+@functools.cache
+def _sheet(name: str, width: float) -> tuple[Pattern, Ribbons, list[np.ndarray]]:
+    """A sheet's pattern, ribbons (PET, ``width`` for both) and grip tabs."""
+    pattern = make_pattern(precursor_outline(name), width, width)
+    return pattern, Ribbons(material(), width, width), default_tabs(pattern.boundary, width)
+
+
+@functools.cache
+def _fe(name: str, eps: float, width: float, planar: bool = False) -> fe_sheet.Simulation:
+    """The fe model's run of a sheet on its static path (each run once, whichever table asks)."""
+    pattern, ribbons, tabs = _sheet(name, width)
+    return fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=planar)
+
+
+@functools.cache
+def _mechanics(name: str, eps: float, width: float, cap: float = 1.0) -> Predicted:
+    """The mechanics model's shape of a sheet, its cap scaled by ``cap``."""
+    pattern, ribbons, _ = _sheet(name, width)
+    return solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted
+
+
 def measure(name: str, eps: float, width: float) -> dict:
     """One sheet's figures: each buckled ribbon's end force, moment and angle over the
     closed forms (``force``, ``moment``, ``angle``), the count of ribbons and of buckled
     ones, the fe and the mechanics models' median k, shortening, grip force and upper
     edge's come-down, and the mechanics model's grip force and median k at each cap of
     ``SCALES``."""
-    pet = material()
-    pattern = make_pattern(precursor_outline(name), width, width)
-    ribbons = Ribbons(pet, width, width)
-    run = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, default_tabs(pattern.boundary, width),
-                            bridges=0)
+    pattern, ribbons, _ = _sheet(name, width)
+    run = _fe(name, eps, width)
     shape, ends = run.predicted, run.ends
-    mechanics = solve(pattern.boundary, pattern.stations, eps, ribbons).predicted
-    ei = pet.young_modulus * 1e3 * width * pet.thickness**3 / 12.0
+    mechanics = _mechanics(name, eps, width, 1.0)  # the model as it is (and SCALES' first)
+    _, young, _, _, soft, _ = section(width, ribbons.material)
+    ei = young * soft
     length, k = shape.lengths, shape.moduli
-    big_k = ellipk(k * k)
     buckled = k >= BUCKLED_K
     pinned = _end_element_angle(length, k, fe_sheet.SEGMENTS)
     with np.errstate(divide="ignore", invalid="ignore"):  # a flat ribbon's (k = 0), not kept
-        ratios = {"force": ends.force / (4.0 * ei * big_k**2 / length**2),
-                  "moment": ends.moment / (ei * 8.0 * k * big_k / length),
+        ratios = {"force": ends.force / end_force(length, k, ei),
+                  "moment": ends.moment / (ei * 2.0 * peak_curvature(length, k)),  # a clamped end's curvature
                   "angle": ends.angle / pinned,
                   "clamped_angle": _end_element_angle(length / 2.0, k, fe_sheet.SEGMENTS // 2, True) / pinned}
 
     def shortening(p: Predicted) -> float:
         return float(np.sum(p.lengths * (1.0 - chord_ratio(p.moduli))))
 
+    scaled = [_mechanics(name, eps, width, cap) for cap in SCALES]
     return {
         "name": name, "eps": eps, "ribbons": len(k), "buckled": int(buckled.sum()),
         **{key: ratio[buckled] for key, ratio in ratios.items()},
@@ -116,8 +136,7 @@ def measure(name: str, eps: float, width: float) -> dict:
         "shortening": (shortening(shape), shortening(mechanics)),
         "pull": (shape.force, mechanics.force),
         "drop": (_drop(shape, pattern), _drop(mechanics, pattern)),
-        "caps": [(float(p.force), float(np.median(p.moduli))) for p in
-                 (solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted for cap in SCALES)],
+        "caps": [(float(p.force), float(np.median(p.moduli))) for p in scaled],
     }
 
 
@@ -135,23 +154,17 @@ def cap_shapes(name: str, eps: float, width: float, planar: bool) -> dict[str, P
     """One case's shapes (``CAP_CASES``), by their labels: the mechanics model at each cap
     of ``CAPS``, the fe sheet as cut and, with ``planar``, with its boundary ribbon held in
     the plane."""
-    pattern = make_pattern(precursor_outline(name), width, width)
-    ribbons = Ribbons(material(), width, width)
-    tabs = default_tabs(pattern.boundary, width)
-    shapes = {_cap_label(cap): solve(pattern.boundary, pattern.stations, eps, ribbons, cap=cap).predicted
-              for cap in CAPS}
-    shapes["fe, as cut"] = fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs,
-                                             bridges=0).predicted
+    shapes = {_cap_label(cap): _mechanics(name, eps, width, cap) for cap in CAPS}
+    shapes["fe, as cut"] = _fe(name, eps, width).predicted
     if planar:
-        shapes["fe, boundary ribbon held in the plane"] = fe_sheet.simulate(
-            pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=True).predicted
+        shapes["fe, boundary ribbon held in the plane"] = _fe(name, eps, width, planar=True).predicted
     return shapes
 
 
 def cap_rows(name: str, eps: float, width: float, shapes: dict[str, Predicted]) -> list[str]:
     """One case's rows of the cap table: each shape's grip force, median k and how far the
     upper edge has come down (:func:`_drop`)."""
-    pattern = make_pattern(precursor_outline(name), width, width)
+    pattern, _, _ = _sheet(name, width)
     lines = []
     for label, shape in shapes.items():
         end, middle = _drop(shape, pattern)
@@ -164,8 +177,7 @@ def critical_row() -> str:
     """The critical-strain table's row: the biconcave sheet's under the mechanics model at
     each cap of ``CRITICAL_CAPS``."""
     name, _, width = SHEETS[2]
-    pattern = make_pattern(precursor_outline(name), width, width)
-    ribbons = Ribbons(material(), width, width)
+    pattern, ribbons, _ = _sheet(name, width)
     strains = [critical_strain(pattern.boundary, pattern.stations, CRITICAL_BRACKET, ribbons, cap=cap)
                for cap in CRITICAL_CAPS]
     return f"| {name} | " + " | ".join(f"{eps:.3f}" for eps in strains) + " |"

@@ -1,8 +1,10 @@
-"""Shared fixtures: small analytic meshes and a DXF checker."""
+"""Shared fixtures: small analytic meshes, a DXF checker, and a script as a module."""
 
 from __future__ import annotations
 
+import importlib.util
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +14,18 @@ from hypothesis import settings
 from kiri_inverse.forward import primitives as shapes
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+
+def load_script(path: str, monkeypatch):  # noqa: ANN201 - the module
+    """The script at ``path`` (from the repository's root) as a module, registered under its
+    name for the test's duration."""
+    spec = importlib.util.spec_from_file_location(Path(path).stem, ROOT / path)
+    module = importlib.util.module_from_spec(spec)
+    monkeypatch.setitem(sys.modules, spec.name, module)
+    spec.loader.exec_module(module)
+    return module
+
 
 # CI replays the same examples every run (a found failure is kept in .hypothesis
 # locally); a developer's runs keep exploring new ones.

@@ -29,7 +29,7 @@ from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.design import forward_design
 from kiri_inverse.io.report import path_line
 
-from ..conftest import ROOT
+from ..conftest import ROOT, load_script
 
 
 def _circle(eps: float, **options) -> fe_sheet.Simulation:
@@ -222,18 +222,6 @@ def test_the_square_reaches_the_papers_strain_with_every_ribbon_buckled_at_once(
     assert run.vertices[:, 2].min() > -1e-6 and run.force < 1.0
 
 
-def _fe_ribbon_ends(monkeypatch):
-    """scripts/fe_ribbon_ends.py as a module."""
-    import importlib.util
-    import sys
-
-    spec = importlib.util.spec_from_file_location("fe_ribbon_ends", ROOT / "scripts" / "fe_ribbon_ends.py")
-    module = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, "fe_ribbon_ends", module)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.mark.slow
 def test_the_squares_ribbons_end_as_pinned_elastica_and_the_ends_table_is_shipped(monkeypatch) -> None:
     """The paper's square on the fe model's static path at 0.30: every ribbon buckled, and
@@ -246,7 +234,7 @@ def test_the_squares_ribbons_end_as_pinned_elastica_and_the_ends_table_is_shippe
     forms: force 3.98 times the pinned elastica's, moment 1.03 times the clamped strip's,
     angle 0.45 times the pinned elastica's (the medians; each caught). And
     outputs/fe-ribbon-ends.md holds every sheet's rows as the script makes them now."""
-    script = _fe_ribbon_ends(monkeypatch)
+    script = load_script("scripts/fe_ribbon_ends.py", monkeypatch)
     square, *others = (script.measure(*sheet) for sheet in script.SHEETS)
     assert square["buckled"] == square["ribbons"] == 37
     assert abs(np.median(square["force"]) - 1.0) < 0.2
@@ -269,7 +257,7 @@ def test_the_fe_sheet_held_in_the_plane_buckles_as_the_mechanics_model_without_i
     model with its cap (the square: 0.030) and the fe sheet as cut (0.139) are far from
     it: a ``planar`` that held nothing, or a ``cap`` that did not lift the cap, fails.
     And outputs/fe-ribbon-ends.md holds the cap table's rows as the script makes them now."""
-    script = _fe_ribbon_ends(monkeypatch)
+    script = load_script("scripts/fe_ribbon_ends.py", monkeypatch)
     shipped = (ROOT / "outputs" / "fe-ribbon-ends.md").read_text().splitlines()
     for case in script.CAP_CASES:
         shapes = script.cap_shapes(*case)

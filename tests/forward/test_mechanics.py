@@ -421,15 +421,9 @@ def test_the_cap_tables_critical_strains_are_shipped_and_cap_one_is_the_model_as
     # A sanity check, not a validation: outputs/fe-ribbon-ends.md's row of the biconcave
     # sheet's critical strain at each scaled cap is what scripts/fe_ribbon_ends.py makes
     # now, and a cap of 1 is the model as it is (the same strain as without ``cap``).
-    import importlib.util
-    import sys
+    from ..conftest import ROOT, load_script
 
-    from ..conftest import ROOT
-
-    spec = importlib.util.spec_from_file_location("fe_ribbon_ends", ROOT / "scripts" / "fe_ribbon_ends.py")
-    script = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, "fe_ribbon_ends", script)
-    spec.loader.exec_module(script)
+    script = load_script("scripts/fe_ribbon_ends.py", monkeypatch)
     row = script.critical_row()
     assert row in (ROOT / "outputs" / "fe-ribbon-ends.md").read_text().splitlines()
     pattern = make_pattern(precursor_outline(script.SHEETS[2][0]), 0.75, 0.75)
