@@ -63,3 +63,24 @@ def test_isometric_half_widths_from_a_start_stationary_but_for_the_ends_conditio
     ds = np.full(41, 2.0)
     ds[-1] = 1.0
     np.testing.assert_allclose(_half_width_steps(wanted, ds), np.diff(np.r_[0.0, wanted[:-1], 1.0, 0.0]), atol=1e-9)
+
+
+def test_a_precursor_whose_half_width_falls_faster_than_its_arc_ends_straight_across_x():
+    """Half-widths of 20-28 mm over 30 stations 1.5 mm of boundary apart: the last ones
+    fall to 0 faster than the arc, so the boundary runs straight down at the right end,
+    each of those steps held at its arc. The end's points lie at one x exactly, so that
+    the meshes see a straight end (:func:`kiri_inverse.forward.affine.close_ends`, within
+    1e-9 of the span). Catches steps left within rounding of their arcs: ``sqrt(ds^2 -
+    dh^2)`` of a 1e-16 difference put the end 1e-7 mm out of true, and the tuned droplet's
+    search, seeing a straight end at one precursor and not at a neighbour, ended elsewhere
+    on a change of rounding."""
+    from kiri_inverse.inverse.isometric import Stations, precursor_from_lengths
+
+    x = np.linspace(-40.0, 40.0, 30)
+    half = 20.0 + 8.0 * np.sin(np.linspace(0.0, 2.5, 30))
+    stations = Stations(x=x, lengths=2.0 * half, chords=1.8 * half, arcs=np.full(31, 1.5), span=80.0)
+    loop = precursor_from_lengths(stations, stations.lengths).boundary
+    end = np.isclose(loop[:, 0], loop[:, 0].max(), rtol=0.0, atol=1e-4)
+    assert end.sum() >= 20  # the right end: a straight run of at least 10 steps each way
+    assert np.ptp(loop[end, 0]) == 0.0
+    assert np.ptp(loop[end, 1]) > 30.0

@@ -182,4 +182,11 @@ def _half_width_steps(wanted: Array, ds: Array) -> Array:
     if not result.success:
         raise InfeasibleError(f"the isometric precursor cannot be found: its least squares did not converge in "
                               f"{HALF_WIDTH_ITERATIONS} steps")
-    return np.clip(result.x, -ds, ds)
+    # A step held at its arc is the arc exactly: the boundary then runs straight across x
+    # (its du = sqrt(ds^2 - dh^2) is 0), where a step within roundoff of it would leave a
+    # du of sqrt(2 ds 1e-16), some 1e-8 mm, and a straight end some 1e-7 mm out of true.
+    n = len(ds)
+    steps = np.clip(result.x, -ds, ds)
+    steps[result.z[:n] > 0.0] = ds[result.z[:n] > 0.0]
+    steps[result.z[n:] > 0.0] = -ds[result.z[n:] > 0.0]
+    return steps
