@@ -204,29 +204,41 @@ def design_row(case: tuple[str, str]) -> tuple[list[str], str]:
     return row, times
 
 
-def mesh_row(case: tuple[str, float, int]) -> list[str]:
-    name, element, segments = case
+def fe_design(name: str, element: float = fe_sheet.ELEMENT, segments: int = fe_sheet.SEGMENTS,
+              steps: int = fe_sheet.STEPS):  # noqa: ANN201 - (Design, Simulation or the InfeasibleError, seconds)
+    """The shipped target ``name``'s Eq. 4 design and its fe run at its eps_re with this
+    mesh and these load steps (the run, or the error that stopped it), and the run's time."""
     made = design(ROOT / "targets" / f"{name}.stl", method="eq4", check=False)
     pattern = made.pattern
-    boundary = pattern.boundary
-    clamps = default_tabs(boundary, pattern.boundary_width)
+    clamps = default_tabs(pattern.boundary, pattern.boundary_width)
     ribbons = Ribbons(made.material, pattern.ribbon_width, pattern.boundary_width)
-    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
     start = time.perf_counter()
-    cells = [name, f"{element:g}", f"{segments}"]
     try:
-        run = fe_sheet.simulate(boundary, pattern.stations, made.eps_re, ribbons, clamps, element=element,
-                                segments=segments)
+        run = fe_sheet.simulate(pattern.boundary, pattern.stations, made.eps_re, ribbons, clamps, steps=steps,
+                                element=element, segments=segments)
     except InfeasibleError as error:
-        return cells + [f"no shape: {error}"] + ["-"] * 5 + [f"{time.perf_counter() - start:.0f}"]
-    seconds = time.perf_counter() - start
-    shape = run.predicted
+        run = error
+    return made, run, time.perf_counter() - start
+
+
+def to_target(made, shape) -> str:  # noqa: ANN001 - a Design, a Predicted
+    """The target -> shape RMS, % of the target's length, as the tables print it."""
+    target = Surface(made.target.vertices, made.target.faces, CHECK_SAMPLES, CHECK_SEED + 1)
     on_shape = Surface(shape.vertices, shape.faces, CHECK_SAMPLES, CHECK_SEED)
     d = compare(on_shape, shape.backbone, target, made.curves.backbone, made.target.length)
+    return f"{100 * d.to_predicted_rms / d.length:.2f}"
+
+
+def mesh_row(case: tuple[str, float, int]) -> list[str]:
+    name, element, segments = case
+    made, run, seconds = fe_design(name, element, segments)
+    cells = [name, f"{element:g}", f"{segments}"]
+    if isinstance(run, InfeasibleError):
+        return cells + [f"no shape: {run}"] + ["-"] * 5 + [f"{seconds:.0f}"]
+    shape = run.predicted
     against, higher = shape.off_branch()
     row = cells + [f"{run.nodes}", f"{shape.force:.4f}", f"{np.max(np.abs(shape.rises)):.3f}",
-                   f"{100 * d.to_predicted_rms / d.length:.2f}", f"{len(against)} / {len(higher)}",
-                   snapped(shape), f"{seconds:.0f}"]
+                   to_target(made, shape), f"{len(against)} / {len(higher)}", snapped(shape), f"{seconds:.0f}"]
     print(" | ".join(row), flush=True)  # noqa: T201
     return row
 

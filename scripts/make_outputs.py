@@ -12,7 +12,8 @@ targets in ``docs/METHOD.md``, those of the basic shapes and of the three design
 (from ``outputs/methods.md``, which ``scripts/compare_methods.py`` writes) and the paper's
 biconcave sample's critical strain (``outputs/critical-strain.md``, from
 ``scripts/critical_strain.py``) in ``docs/FORWARD.md``, and the finite-element reference's
-tables in the README (``outputs/fe-reference.md``, from ``scripts/fe_reference.py``) sit
+tables in the README (``outputs/fe-reference.md``, from ``scripts/fe_reference.py``) and
+its load steps' in ``docs/DEVELOPMENT.md`` (``outputs/fe-steps.md``, from ``scripts/fe_steps.py``) sit
 between ``<!-- generated: NAME -->`` and ``<!-- end generated -->`` and are written
 from those files alone; ``tests/test_documents.py`` keeps them equal to what :func:`tables`
 makes of ``outputs/*.json``, and the reports equal to what the code makes today.
@@ -55,7 +56,7 @@ SWEEP_TABLE_STRAINS = ("0.1", "0.3", "0.5", "1.4")
 BLOCKS = {"first-run": ROOT / "README.md", "shipped-targets": ROOT / "docs" / "METHOD.md",
           "basic-shapes": ROOT / "docs" / "FORWARD.md", "methods": ROOT / "docs" / "FORWARD.md",
           "critical-strain": ROOT / "docs" / "FORWARD.md", "sweep": ROOT / "docs" / "FORWARD.md",
-          "fe-reference": ROOT / "README.md"}
+          "fe-reference": ROOT / "README.md", "fe-steps": ROOT / "docs" / "DEVELOPMENT.md"}
 _BLOCK = re.compile(r"(<!-- generated: (?P<name>[a-z-]+) -->\n)(?P<body>.*?)(<!-- end generated -->)", re.S)
 
 
@@ -180,7 +181,8 @@ def tables(outputs: Path = OUTPUTS) -> dict[str, str]:
             "basic-shapes": basic_shapes(outputs), "methods": methods(outputs),
             "critical-strain": "\n" + (outputs / "critical-strain.md").read_text() + "\n",
             "sweep": sweep_table(outputs),
-            "fe-reference": "\n" + (outputs / "fe-reference.md").read_text() + "\n"}
+            "fe-reference": "\n" + (outputs / "fe-reference.md").read_text() + "\n",
+            "fe-steps": "\n" + (outputs / "fe-steps.md").read_text() + "\n"}
 
 
 def blocks(text: str) -> dict[str, str]:

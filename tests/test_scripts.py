@@ -32,3 +32,28 @@ def test_the_fe_reference_keeps_each_row_and_does_not_run_it_again(monkeypatch, 
     assert calls == [first[1], other[1]]
     assert sorted(path.name for path in tmp_path.iterdir()) == ["mesh-vase-1.0-16.pickle", "mesh-vase-2.0-8.pickle"]
     assert script.run(first) == ["row of vase", 2.0] and len(calls) == 3  # nothing kept: run each time
+
+
+def _rows(text: str, first: str) -> list[list[str]]:
+    """The Markdown table rows of ``text`` whose first cell is ``first``, as cells."""
+    return [[cell.strip() for cell in line.strip("|").split("|")] for line in text.splitlines()
+            if line.startswith(f"| {first} |")]
+
+
+def test_the_fe_load_steps_default_runs_are_the_fe_references_default_mesh_runs(monkeypatch) -> None:
+    """A sanity check, not a validation: outputs/fe-steps.md's runs at the default load
+    steps are the fe reference's runs at its default mesh (outputs/fe-reference.md): the
+    same force, largest rise and target -> shape RMS, and no distance from themselves. It
+    fails when the fe model's steps, mesh or stepping change and only one script is run."""
+    from kiri_inverse.forward import fe_sheet
+
+    monkeypatch.syspath_prepend(str(ROOT / "scripts"))
+    reference = (ROOT / "outputs" / "fe-reference.md").read_text()
+    steps = (ROOT / "outputs" / "fe-steps.md").read_text()
+    for name in _fe_reference(monkeypatch).MESHED:
+        meshed = [row for row in _rows(reference, name) if row[1:3] == [f"{fe_sheet.ELEMENT:g}", f"{fe_sheet.SEGMENTS}"]]
+        default = [row for row in _rows(steps, name) if row[1] == f"{fe_sheet.STEPS}"]
+        assert len(meshed) == len(default) == 1
+        assert default[0][2:5] == meshed[0][4:7]  # force, largest rise, RMS
+        assert default[0][6] == "0.00 / 0.00"
+    assert len(_rows(steps, "vase")) == len(_rows(steps, "droplet")) == 3
