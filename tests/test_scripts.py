@@ -2,20 +2,13 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-
-from .conftest import ROOT
+from .conftest import ROOT, load_script
 
 
 def _fe_reference(monkeypatch):
     """scripts/fe_reference.py as a module (it imports scripts/compare_methods.py)."""
     monkeypatch.syspath_prepend(str(ROOT / "scripts"))
-    spec = importlib.util.spec_from_file_location("fe_reference", ROOT / "scripts" / "fe_reference.py")
-    module = importlib.util.module_from_spec(spec)
-    monkeypatch.setitem(sys.modules, "fe_reference", module)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("scripts/fe_reference.py", monkeypatch)
 
 
 def test_the_fe_reference_keeps_each_row_and_does_not_run_it_again(monkeypatch, tmp_path) -> None:
@@ -47,7 +40,6 @@ def test_the_fe_load_steps_default_runs_are_the_fe_references_default_mesh_runs(
     fails when the fe model's steps, mesh or stepping change and only one script is run."""
     from kiri_inverse.forward import fe_sheet
 
-    monkeypatch.syspath_prepend(str(ROOT / "scripts"))
     reference = (ROOT / "outputs" / "fe-reference.md").read_text()
     steps = (ROOT / "outputs" / "fe-steps.md").read_text()
     for name in _fe_reference(monkeypatch).MESHED:

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from kiri_inverse.cli import main
 from kiri_inverse.io.dxf import read_dxf
 
-from ..conftest import ROOT
+from ..conftest import ROOT, load_script
 
 VASE = ROOT / "targets" / "vase.stl"
 #: The command as a user runs it: the installed script.
@@ -249,17 +249,12 @@ def test_no_combination_of_output_paths_loses_an_input_byte(kinds, tmp_path_fact
 
 
 @pytest.mark.slow
-def test_ctrl_c_on_a_large_target_never_crashes(tmp_path):
+def test_ctrl_c_on_a_large_target_never_crashes(tmp_path, monkeypatch):
     """Ten Ctrl-Cs, spread over a 10^6-face target's run (its load, geodesic and check):
     each ends with exit 130 and one line (or the run had finished), never a crash. Past
     the end of the command's work (on an idle machine the run is done before the last
     Ctrl-Cs) the signal ends the interpreter as it ends any program, its files written."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("benchmark", ROOT / "benchmarks" / "run.py")
-    benchmark = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(benchmark)
-    target, _ = benchmark.make_target(1e6, tmp_path)
+    target, _ = load_script("benchmarks/run.py", monkeypatch).make_target(1e6, tmp_path)
     for i in range(10):
         run = _run([str(target), "-o", "x.dxf", "--report", "x.json"], tmp_path)
         time.sleep(1.0 + 0.3 * i)

@@ -399,16 +399,12 @@ def test_the_papers_biconcave_sample_turns_its_edges_straight_at_the_papers_crit
 
 
 @pytest.mark.slow
-def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_they_widen():
+def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_they_widen(monkeypatch):
     # A sanity check of benchmarks/run.py's table, not of the model: one row for the
     # biconcave sheet, six for the circle's ribbon widths, whose ribbon count falls as they widen.
-    import importlib.util
-    from pathlib import Path
+    from ..conftest import load_script
 
-    spec = importlib.util.spec_from_file_location("benchmark", Path(__file__).parents[2] / "benchmarks" / "run.py")
-    benchmark = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(benchmark)
-    lines = benchmark.mechanics_lines(1)
+    lines = load_script("benchmarks/run.py", monkeypatch).mechanics_lines(1)
     first = lines[: lines.index("", 3)]  # the one-solve table, before the strain paths'
     rows = [line.split(" | ") for line in first if line.startswith("| circle") or line.startswith("| biconcave")]
     assert [row[0] for row in rows] == ["| biconcave:40x48.33:21.04"] + ["| circle:60"] * 6
