@@ -16,7 +16,6 @@ from kiri_inverse.forward import primitives as shapes
 ROOT = Path(__file__).resolve().parents[1]
 
 
-
 def load_script(path: str, monkeypatch):  # noqa: ANN201 - the module
     """The script at ``path`` (from the repository's root) as a module, registered under its
     name for the test's duration."""

@@ -429,7 +429,7 @@ def _ribbon_ends(model: _Model, layout: _Layout) -> RibbonEnds:
     Vy, Vz, T, My, Mz`` at its first node, then at its second; ``My`` bends it out of the
     sheet (about its soft axis, :func:`~kiri_inverse.forward.fe.section`)."""
     ops = model.ops
-    force, moment, angle = [], [], []
+    means = []  # each ribbon's (force, moment, angle), the mean of its two ends
     for tags, (first, last), elements in zip(layout.ribbons, layout.free, layout.end_elements, strict=True):
         chord = model.position(tags[last]) - model.position(tags[first])
         chord /= np.linalg.norm(chord)
@@ -439,11 +439,9 @@ def _ribbon_ends(model: _Model, layout: _Layout) -> RibbonEnds:
             along = model.position(tags[beside[1]]) - model.position(tags[beside[0]])
             turn = np.arccos(np.clip(along @ chord / np.linalg.norm(along), -1.0, 1.0))
             ends.append((np.linalg.norm(local[:3]), abs(local[4]), turn))
-        f, m, a = np.mean(ends, axis=0)
-        force.append(f)
-        moment.append(m)
-        angle.append(a)
-    return RibbonEnds(force=np.array(force), moment=np.array(moment), angle=np.array(angle))
+        means.append(np.mean(ends, axis=0))
+    force, moment, angle = np.array(means).reshape(-1, 3).T
+    return RibbonEnds(force=force, moment=moment, angle=angle)
 
 
 def _sag(model: _Model, layout: _Layout) -> float:

@@ -185,8 +185,5 @@ def _half_width_steps(wanted: Array, ds: Array) -> Array:
     # A step held at its arc is the arc exactly: the boundary then runs straight across x
     # (its du = sqrt(ds^2 - dh^2) is 0), where a step within roundoff of it would leave a
     # du of sqrt(2 ds 1e-16), some 1e-8 mm, and a straight end some 1e-7 mm out of true.
-    n = len(ds)
-    steps = np.clip(result.x, -ds, ds)
-    steps[result.z[:n] > 0.0] = ds[result.z[:n] > 0.0]
-    steps[result.z[n:] > 0.0] = -ds[result.z[n:] > 0.0]
-    return steps
+    at_top, at_bottom = result.z[: len(ds)] > 0.0, result.z[len(ds):] > 0.0  # the bounds dh <= ds, dh >= -ds
+    return np.where(at_top, ds, np.where(at_bottom, -ds, np.clip(result.x, -ds, ds)))
