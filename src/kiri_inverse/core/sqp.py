@@ -43,7 +43,8 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 from scipy.linalg import LinAlgError
-from scipy.linalg.lapack import dpotrf as _potrf, dpotrs as _potrs
+from scipy.linalg.blas import dsyrk as _syrk
+from scipy.linalg.lapack import dpotrf as _potrf, dtrtrs as _trtrs
 
 __all__ = ["Point", "Problem", "Solution", "minimize"]
 
@@ -180,7 +181,8 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     The guards ``g + G dx >= 0`` are taken as inequalities after the problem's own (index
     ``m`` on), for this step only. Those that the step would break join the working set;
     those whose multipliers are negative leave it, and do not join it again in this step."""
-    hessian = problem.hessian(x, point, y, z)
+    # Symmetric: its transpose is the same matrix in Fortran's order, which LAPACK takes.
+    hessian = np.asfortranarray(problem.hessian(x, point, y, z).T)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
     m_eq, m = len(point.equalities), len(point.inequalities)
     values = np.concatenate([point.inequalities, guards[0]])
@@ -197,23 +199,26 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
         a = np.vstack([point.equality_jacobian, jacobian[working]])
         c = np.concatenate([point.equalities, values[working]])
         rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
-        matrix = hessian + rho * a.T @ a
-        gradient = point.gradient + rho * a.T @ c
+        # The upper triangle of W + rho A'A, which is all the factorization reads.
+        matrix = _syrk(rho, a, beta=1.0, c=hessian, trans=1, lower=0)
+        gradient = point.gradient + rho * (c @ a)
         while True:
-            shifted = matrix.copy()
+            shifted = matrix.copy(order="F")
             shifted[diagonal] += delta + levenberg * size
             factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
             if info == 0:
                 break
             delta = max(1e-10 * size, 10.0 * delta)
-        solved, _ = _potrs(factor, np.column_stack([gradient, a.T]), lower=False)
-        inverse_g, inverse_a = solved[:, 0], solved[:, 1:]
-        schur, right = a @ inverse_a, a @ inverse_g - c
+        # With the matrix R'R: X = R'^-1 [g, A'], so that A K^-1 A' = X_A' X_A, A K^-1 g = X_A' X_g
+        # and the step R^-1 (X_A nu - X_g).
+        solved, _ = _trtrs(factor, np.column_stack([gradient, a.T]), lower=0, trans=1)
+        root_g, root_a = solved[:, 0], solved[:, 1:]
+        schur, right = root_a.T @ root_a, root_a.T @ root_g - c
         try:
             nu = np.linalg.solve(schur, right)
         except LinAlgError:  # dependent constraints in the working set
             nu = np.linalg.lstsq(schur, right, rcond=1e-12)[0]
-        dx = inverse_a @ nu - inverse_g
+        dx = _trtrs(factor, (root_a @ nu - root_g)[:, None], lower=0, trans=0)[0][:, 0]
         pulling = nu[m_eq:] < -1e-12 * scale
         if pulling.any() and not last:  # let go of those pulling the wrong way
             held[working[pulling]] = False

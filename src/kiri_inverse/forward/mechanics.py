@@ -449,16 +449,17 @@ def solve(
     boundary_stiffness = young * t * boundary_width**3 / 12.0
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
     stiffness = (boundary_stiffness, ribbon_stiffness, cap * lateral_stiffness(stock, boundary_width))
-    # The affine model's boundary (as long as the chain), cut again into the chain's equal
-    # segments: the default start, and the fallback for a given start that fails (below).
-    r = max(1e-3, _affine_r(chain, target))
-    affine = chain.flat * [target / span, r]
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(affine, axis=0), axis=1))])
-    even = np.linspace(0.0, arc[-1], segments + 1)
-    resampled = np.column_stack([np.interp(even, arc, affine[:, 0]), np.interp(even, arc, affine[:, 1])])
-    affine_start = np.arctan2(*np.diff(resampled, axis=0)[:, ::-1].T)
-
     problem = _Energy(chain, *stiffness, target)
+
+    def affine_start() -> Array:
+        """The affine model's boundary (as long as the chain), cut again into the chain's
+        equal segments: the default start, and the fallback for a given start that fails."""
+        r = max(1e-3, _affine_r(chain, target))
+        affine = chain.flat * [target / span, r]
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(affine, axis=0), axis=1))])
+        even = np.linspace(0.0, arc[-1], segments + 1)
+        resampled = np.column_stack([np.interp(even, arc, affine[:, 0]), np.interp(even, arc, affine[:, 1])])
+        return np.arctan2(*np.diff(resampled, axis=0)[:, ::-1].T)
 
     def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
         scale = max(abs(energy_terms(guess, chain, *stiffness)[0]), 1e-9)
@@ -478,15 +479,15 @@ def solve(
     def violation(phi: Array) -> float:
         return float(max(np.abs(problem.stretch(phi)).max(), max(0.0, -problem.slack(phi).min())))
 
-    phi = _newton(chain, stiffness, target, affine_start if start is None else start) if solver == "newton" else None
+    phi = _newton(chain, stiffness, target, affine_start() if start is None else start) if solver == "newton" else None
     minimizer = "slsqp" if phi is None else "newton"
     if phi is None:
-        result = run(affine_start if start is None else start)
+        result = run(affine_start() if start is None else start)
         if start is not None and (not result.success or _crossed(chain, result.x)):
             # Not converged from the given start, or looped: try the affine one, keep the better
             # outcome (one that meets the constraints and does not cross itself first, then a
             # converged one, then the lower energy).
-            other = run(affine_start)
+            other = run(affine_start())
             result = min((result, other), key=lambda r: (violation(r.x) > 1e-6 or _crossed(chain, r.x),
                                                          not r.success, energy_terms(r.x, chain, *stiffness)[0]))
         phi = result.x
