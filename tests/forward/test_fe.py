@@ -69,3 +69,35 @@ def test_pinned_ribbon_converges_with_the_mesh() -> None:
         (state,) = pinned_ribbon(LENGTH, WIDTH, PET, [ratio], segments=segments, imperfection=1e-4)
         errors.append(abs(state.rise / rise - 1.0))
     assert errors[1] < errors[0] / 4  # second order: a quarter or better at four times the elements
+
+
+def straight_ribbon_lowest_eigenvalue(load: float) -> float:
+    """The lowest stiffness eigenvalue of the ribbon held straight (no imperfection) under
+    an end load ``load`` (N) along it, pinned at both ends (as :func:`pinned_ribbon`)."""
+    from kiri_inverse.forward.fe import _Model
+
+    model = _Model()
+    ops = model.ops
+    tags = [model.node((x, 0.0, 0.0)) for x in np.linspace(0.0, LENGTH, 41)]
+    model.chain(tags, section(WIDTH, PET))
+    ops.fix(tags[0], 1, 1, 1, 1, 0, 0)
+    ops.fix(tags[-1], 0, 1, 1, 1, 0, 0)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(tags[-1], -load, 0.0, 0.0, 0.0, 0.0, 0.0)
+    model.analysis()
+    assert model.step(1.0)  # the straight state: nothing bends it
+    (lowest,) = model.lowest_eigenvalues()
+    ops.wipe()
+    return float(lowest)
+
+
+def test_the_stability_check_finds_a_straight_ribbon_unstable_past_its_euler_load() -> None:
+    # The straight strip's tangent stiffness is K - P K_g: its lowest eigenvalue falls
+    # linearly with the load and crosses zero at P_E = pi^2 EI / L^2. What it catches: no
+    # geometric stiffness (a linear transformation: the eigenvalue does not move), its sign
+    # (the eigenvalue rises), the stiff axis (the crossing 140 times too late).
+    euler = np.pi**2 * EI / LENGTH**2
+    unloaded = straight_ribbon_lowest_eigenvalue(1e-9 * euler)
+    for share in (0.5, 0.9, 1.1, 1.5):
+        assert straight_ribbon_lowest_eigenvalue(share * euler) / unloaded == pytest.approx(1.0 - share, abs=0.01)

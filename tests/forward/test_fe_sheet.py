@@ -62,6 +62,20 @@ def test_the_circle_is_pulled_evenly_and_keeps_its_mirror_symmetries() -> None:
 
 
 @pytest.mark.slow
+def test_the_stability_check_finds_ribbons_squeezed_flat_past_their_euler_loads_unstable() -> None:
+    """The circle at 0.05 seeded as always buckles and is a stable equilibrium; seeded by
+    1e-9 of their lengths its ribbons stay squeezed flat (rises of a third of a
+    millimetre, 50 times the force), each past its Euler load: no stable equilibrium. What
+    it catches: eigenvalues of the least magnitude taken for the lowest (the engine's
+    ARPACK solver gives +9.8e-4 for the squeezed sheet, whose lowest is -1.52)."""
+    buckled = _circle(0.05).predicted
+    squeezed = _circle(0.05, imperfection=1e-9).predicted
+    assert buckled.rises.max() > 5.0 and squeezed.rises.max() < 1.0
+    assert squeezed.force > 20 * buckled.force
+    assert buckled.stability > 0.0 > squeezed.stability
+
+
+@pytest.mark.slow
 def test_a_design_with_round_ends_is_held_and_pops_up() -> None:
     """The shipped vase (round ends, which its tabs overlap by 0.375 mm) at its eps_re:
     converges with a pull, and every ribbon that has buckled (rise at least

@@ -30,6 +30,12 @@ def test_each_threshold_warns_just_past_it():
     assert "61.0 %, past 60 %" in strain
 
 
+def test_an_fe_shape_that_is_no_stable_equilibrium_warns_and_a_stable_one_does_not():
+    assert quality_warnings(None, 0.1, None, stability=5.7e-5) == []
+    (unstable,) = quality_warnings(None, 0.1, None, stability=-1.4e-3)
+    assert "no stable equilibrium" in unstable and "-0.0014" in unstable
+
+
 def test_a_deep_droplet_is_warned_about_and_refused_with_strict(tmp_path, capsys):
     """The shipped droplet made deeper (sections 0.9 x half-width, not 0.6): its checked
     shape strays 6.3 % of its length from the target at its round end, and its 6.8 mm

@@ -115,6 +115,11 @@ class Predicted:
         models that follow no path.
     path : Path or None
         The fe model's path to the shape; None in the models that follow no path.
+    stability : float or None
+        The fe model's lowest eigenvalue of the sheet's tangent stiffness at the shape, the
+        grip held (:meth:`kiri_inverse.forward.fe._Model.lowest_eigenvalues`): below 0
+        where the shape is no stable equilibrium, which a sheet leaves for another at the
+        least disturbance; None in the other models.
     """
 
     vertices: Array
@@ -133,6 +138,7 @@ class Predicted:
     pops: Array | None = None
     snaps: Array | None = None
     path: Path | None = None
+    stability: float | None = None
 
     @property
     def buckled(self) -> npt.NDArray[np.bool_]:

@@ -20,6 +20,7 @@ OpenSeesPy is an optional extra: ``pip install -e ".[fe]"``.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -42,6 +43,11 @@ TOLERANCE, ITERATIONS = 1e-8, 40
 ALGORITHMS = (("Newton",), ("NewtonLineSearch", "-type", "Bisection"), ("KrylovNewton",))
 #: How many times a load step may be halved before the run gives up.
 HALVINGS = 8
+#: The penalty that holds the stability check's constraints (N/mm: rigid beside the
+#: strips' axial stiffness, a few hundred N/mm, and small enough that the largest
+#: eigenvalues it makes leave the lowest to 1e-10), and the pattern of its held degrees of
+#: freedom (a tag no load pattern reaches).
+STABILITY_PENALTY, _HELD_PATTERN = 1e6, 10**6
 
 
 def _engine():  # the module openseespy.opensees
@@ -106,6 +112,39 @@ class _Model:
         ops.constraints("Transformation")
         ops.test("NormDispIncr", TOLERANCE, ITERATIONS)
         ops.algorithm("Newton")
+
+    def lowest_eigenvalues(self, count: int = 1, held: Sequence[tuple[int, int]] = ()) -> Array:
+        """The ``count`` lowest eigenvalues of the tangent stiffness at the current state
+        (its symmetric part; N/mm and N mm per radian mixed, so only their signs compare),
+        the degrees of freedom ``held`` (``(node, dof)``) kept where they are. All are
+        positive at a stable equilibrium; one falls below zero where the state is not
+        stable, as a straight strip's past its Euler load (``K - P K_g``, singular at
+        ``P_E``). The matrix is formed whole, by the engine's dense system (a few seconds
+        at 3000 degrees of freedom): the engine's own eigenvalue solvers give those of
+        the least magnitude, which miss an unstable state's (measured: a circle whose
+        ribbons stay squeezed flat past their Euler loads, +9.8e-4 against -1.52).
+        It leaves the model fit only to be wiped: the held degrees of freedom have a
+        pattern of their own, the analysis is replaced and one step of it taken."""
+        from scipy.linalg import eigh
+
+        ops = self.ops
+        ops.timeSeries("Constant", _HELD_PATTERN)
+        ops.pattern("Plain", _HELD_PATTERN, _HELD_PATTERN)
+        for node, dof in held:
+            ops.sp(node, dof, ops.nodeDisp(node, dof))
+        ops.wipeAnalysis()
+        ops.numberer("RCM")
+        ops.constraints("Penalty", STABILITY_PENALTY, STABILITY_PENALTY)
+        ops.system("FullGeneral")
+        ops.test("FixedNumIter", 1)
+        ops.algorithm("Linear")
+        ops.integrator("LoadControl", 0.0)
+        ops.analysis("Static")
+        ops.analyze(1)  # forms the tangent (and corrects the state by its residual's step)
+        entries = np.asarray(ops.printA("-ret"), dtype=float)
+        size = math.isqrt(entries.size)
+        stiffness = entries.reshape(size, size)
+        return eigh(0.5 * (stiffness + stiffness.T), eigvals_only=True, subset_by_index=[0, count - 1])
 
     def step(self, increment: float, control: tuple[int, int] | None = None) -> bool:
         """One load step (displacement control of ``control`` = (node, dof) if given)."""

@@ -24,6 +24,7 @@ square and the circle, not on the biconcave sheet.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -406,10 +407,11 @@ def simulate(
         sags.append(_sag(model, layout))
     path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
     predicted = _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path)
-    simulation = Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements,
-                            ends=_ribbon_ends(model, layout))
+    ends = _ribbon_ends(model, layout)
+    (lowest,) = model.lowest_eigenvalues(1, [(model.grip, 1)])  # last: it leaves the model for wiping
     ops.wipe()
-    return simulation
+    return Simulation(predicted=dataclasses.replace(predicted, stability=float(lowest)), nodes=model.nodes,
+                      elements=model.elements, ends=ends)
 
 
 def _rises(model: _Model, layout: _Layout) -> tuple[Array, Array]:

@@ -3,7 +3,9 @@
 - the forward check's shape strays from the target by more than
   :data:`~kiri_inverse.defaults.MAX_DEVIATION` of its length, either way;
 - the sheet must stretch by more than :data:`~kiri_inverse.defaults.MAX_STRAIN`;
-- a ribbon bends past the material's allowable strain.
+- a ribbon bends past the material's allowable strain;
+- the fe model's shape is no stable equilibrium (its tangent stiffness has an eigenvalue
+  below zero: the sheet leaves that shape for another).
 
 Each is a warning of the design (``Design.warnings``, the report's ``warnings``), and
 with ``design(strict_quality=True)`` (``--strict``) a refusal.
@@ -23,9 +25,10 @@ __all__ = ["quality_warnings"]
 
 
 def quality_warnings(distances: Distances | None, eps_re: float, strain: RibbonStrain | None,
-                     material_name: str = "the material") -> list[str]:
+                     material_name: str = "the material", stability: float | None = None) -> list[str]:
     """The warnings of a design: its check's ``distances`` (None without the check), the
-    strain it is stretched by and its ribbons' bending ``strain``."""
+    strain it is stretched by, its ribbons' bending ``strain`` and the ``stability`` of
+    the checked shape (``Predicted.stability``; None where the model does not give it)."""
     warnings = []
     if distances is not None:
         worst = max(distances.to_target_max, distances.to_predicted_max)
@@ -43,4 +46,7 @@ def quality_warnings(distances: Distances | None, eps_re: float, strain: RibbonS
             f"to a peak strain of {100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
             f"{material_name}"
         )
+    if stability is not None and stability <= 0.0:
+        warnings.append(f"the fe model's shape is no stable equilibrium (its stiffness' lowest eigenvalue is "
+                        f"{stability:.3g}): the sheet leaves it for another shape")
     return warnings

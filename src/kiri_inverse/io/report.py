@@ -140,7 +140,7 @@ def design_summary(design: Design) -> str:
             f"{c.backbone_max:.3f} mm"
         )
     if design.model == "fe" and design.predicted is not None:
-        lines += [branch_line(design.predicted), path_line(design.predicted)]
+        lines += [branch_line(design.predicted), path_line(design.predicted), stability_line(design.predicted)]
     return "\n".join(lines)
 
 
@@ -151,6 +151,17 @@ def path_line(predicted: Predicted) -> str:
         return f"path        followed statically to strain {predicted.eps:.4f}"
     return (f"path        the static path stopped at strain {', '.join(f'{s:.4f}' for s in predicted.snaps)} and a "
             "damped transient carried the sheet on each time (it snaps there)")
+
+
+def stability_line(predicted: Predicted) -> str:
+    """The summary's line on whether the fe model's shape is a stable equilibrium (the
+    lowest eigenvalue of its tangent stiffness, the grip held, above zero)."""
+    if predicted.stability is None:
+        return "stability   not checked"
+    if predicted.stability > 0.0:
+        return f"stability   a stable equilibrium (the stiffness' lowest eigenvalue {predicted.stability:.3g})"
+    return (f"stability   the stiffness' lowest eigenvalue is {predicted.stability:.3g}: no stable equilibrium, the "
+            "sheet leaves this shape for another  ** UNSTABLE **")
 
 
 def branch_line(predicted: Predicted) -> str:
@@ -180,6 +191,7 @@ def forward_report(result: ForwardDesign) -> dict[str, Any]:
         "force_n": result.predicted.force,
         "n_ribbons": len(result.predicted.stations),
         "snaps_at": None if result.predicted.snaps is None else result.predicted.snaps.tolist(),
+        "lowest_stiffness_eigenvalue": result.predicted.stability,
         "path": None if (path := result.predicted.path) is None else {
             "strain": path.strains.tolist(), "force_n": path.forces.tolist(),
             "flat_ribbons": path.flat.sum(axis=1).tolist()},
@@ -213,7 +225,8 @@ def forward_summary(result: ForwardDesign) -> str:
         *([f"bending     peak strain {100 * b.worst:.2f} % (a {b.worst_length:.1f} mm ribbon), {100 * b.widest:.2f} % "
            f"in the longest; allowable {100 * b.allowable:.2f} %" + ("  ** EXCEEDED **" if b.exceeded else "")]
           if (b := result.ribbon_strain) is not None else []),
-        *([branch_line(result.predicted), path_line(result.predicted)] if result.model == "fe" else []),
+        *([branch_line(result.predicted), path_line(result.predicted), stability_line(result.predicted)]
+          if result.model == "fe" else []),
     ])
 
 
