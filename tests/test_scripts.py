@@ -49,3 +49,22 @@ def test_the_fe_load_steps_default_runs_are_the_fe_references_default_mesh_runs(
         assert default[0][2:5] == meshed[0][4:7]  # force, largest rise, RMS
         assert default[0][6] == "0.00 / 0.00"
     assert len(_rows(steps, "vase")) == len(_rows(steps, "droplet")) == 3
+
+
+def test_the_readmes_word_on_the_fe_droplets_stability_is_what_its_load_steps_table_says():
+    """The README says the fe droplet ends at no stable equilibrium in the default steps
+    and at a stable one in half as many, and the vase at no stable one either in the
+    default steps and twice as many: so does outputs/fe-steps.md's stability column."""
+    from kiri_inverse.forward import fe_sheet
+
+    steps = (ROOT / "outputs" / "fe-steps.md").read_text()
+
+    def stable(name: str, count: int) -> str:
+        (row,) = [row for row in _rows(steps, name) if row[1] == f"{count}"]
+        return row[7].split(", ")[1]
+
+    default = fe_sheet.STEPS
+    assert [stable("droplet", default), stable("droplet", default // 2)] == ["unstable", "stable"]
+    assert [stable("vase", default), stable("vase", 2 * default)] == ["unstable", "unstable"]
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert "it ends at no stable equilibrium" in readme and "that is no stable equilibrium either" in readme

@@ -27,7 +27,7 @@ from kiri_inverse.cli import main
 from kiri_inverse.errors import InfeasibleError
 from kiri_inverse.forward import fe_sheet
 from kiri_inverse.forward.design import forward_design
-from kiri_inverse.io.report import path_line
+from kiri_inverse.io.report import path_line, stability_line
 
 from ..conftest import ROOT, load_script
 
@@ -73,6 +73,8 @@ def test_the_stability_check_finds_ribbons_squeezed_flat_past_their_euler_loads_
     assert buckled.rises.max() > 5.0 and squeezed.rises.max() < 1.0
     assert squeezed.force > 20 * buckled.force
     assert buckled.stability > 0.0 > squeezed.stability
+    assert stability_line(buckled).startswith("stability   a stable equilibrium")
+    assert stability_line(squeezed).endswith("** UNSTABLE **")
 
 
 @pytest.mark.slow

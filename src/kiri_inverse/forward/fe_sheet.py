@@ -301,6 +301,7 @@ def simulate(
     samples: int = RIBBON_SAMPLES,
     bridges: int = BRIDGES,
     planar: bool = False,
+    stability: bool = True,
 ) -> Simulation:
     """Pull the sheet as cut to strain ``eps`` and return its shape and path.
 
@@ -334,6 +335,9 @@ def simulate(
         Hold the boundary ribbon's centre line in the sheet's plane (z = 0), free to
         twist: a boundary ribbon that cannot buckle sideways, as the mechanics model's
         without its cap (``mechanics.solve(..., cap=math.inf)``); for comparisons.
+    stability : bool
+        Whether to check that the shape is a stable equilibrium (``predicted.stability``,
+        a few seconds; None without it): the tuned design's searches leave it out.
 
     Raises
     ------
@@ -408,10 +412,11 @@ def simulate(
     path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
     predicted = _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path)
     ends = _ribbon_ends(model, layout)
-    (lowest,) = model.lowest_eigenvalues(1, [(model.grip, 1)])  # last: it leaves the model for wiping
+    if stability:  # last: it leaves the model fit only for wiping
+        (lowest,) = model.lowest_eigenvalues(1, [(model.grip, 1)])
+        predicted = dataclasses.replace(predicted, stability=float(lowest))
     ops.wipe()
-    return Simulation(predicted=dataclasses.replace(predicted, stability=float(lowest)), nodes=model.nodes,
-                      elements=model.elements, ends=ends)
+    return Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements, ends=ends)
 
 
 def _rises(model: _Model, layout: _Layout) -> tuple[Array, Array]:

@@ -43,6 +43,7 @@ def predict(
     material: Material | None = None,
     pop: npt.ArrayLike | None = None,
     bridges: int | None = None,
+    stability: bool = True,
 ) -> Predicted:
     """The shape ``pattern`` takes at strain ``eps`` under the forward ``model``.
 
@@ -51,7 +52,9 @@ def predict(
     seeds each ribbon's buckling on that side). The fe model clamps the sheet where the
     cut file's grip tabs are (their default size); ``bridges``, how many stops of its
     static path a damped transient may carry it past (default
-    :data:`~kiri_inverse.forward.fe_sheet.BRIDGES`; 0: the static path only).
+    :data:`~kiri_inverse.forward.fe_sheet.BRIDGES`; 0: the static path only); ``stability``,
+    whether the fe model checks that its shape is a stable equilibrium
+    (``Predicted.stability``, a few seconds).
 
     Raises
     ------
@@ -71,7 +74,8 @@ def predict(
 
         clamps = default_tabs(pattern.boundary, pattern.boundary_width)
         bridges = BRIDGES if bridges is None else bridges
-        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop, bridges=bridges).predicted
+        return simulate(pattern.boundary, pattern.stations, eps, ribbons, clamps, pop=pop, bridges=bridges,
+                        stability=stability).predicted
     from .mechanics import solve  # imports scipy.optimize
 
     if pop is not None and np.any(np.asarray(pop) < 0):

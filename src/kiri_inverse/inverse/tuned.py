@@ -148,7 +148,7 @@ def tuned_distance(
         from ..forward.models import predict
 
         pattern = make_pattern(precursor.boundary, ribbons.ribbon_width, ribbons.boundary_width, min_cut)
-        shape = predict(pattern, precursor.eps_re, model, ribbons.material)
+        shape = predict(pattern, precursor.eps_re, model, ribbons.material, stability=False)  # distances only
     return _distance(shape, target, target_points, length)
 
 
