@@ -41,7 +41,7 @@ STEPS = (fe_sheet.STEPS // 2, fe_sheet.STEPS, 2 * fe_sheet.STEPS)
 def stability(shape) -> str:  # noqa: ANN001 - a Predicted
     """The shape's stability as the table prints it: the lowest eigenvalue, and whether it
     is a stable equilibrium."""
-    return f"{shape.stability:+.2e}, {'stable' if shape.stability > 0.0 else 'unstable'}"
+    return f"{shape.stability:+.2e}, {'stable' if shape.stable else 'unstable'}"
 
 
 def run(case: tuple[str, int]):

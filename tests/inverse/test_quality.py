@@ -31,8 +31,14 @@ def test_each_threshold_warns_just_past_it():
 
 
 def test_an_fe_shape_that_is_no_stable_equilibrium_warns_and_a_stable_one_does_not():
-    assert quality_warnings(None, 0.1, None, stability=5.7e-5) == []
-    (unstable,) = quality_warnings(None, 0.1, None, stability=-1.4e-3)
+    import dataclasses
+
+    from kiri_inverse.forward.design import forward_design
+
+    shape = forward_design("circle:60", 0.1).predicted  # the affine model's, given the fe model's stabilities
+    assert quality_warnings(None, 0.1, None, shape=shape) == []  # not checked: nothing to say
+    assert quality_warnings(None, 0.1, None, shape=dataclasses.replace(shape, stability=5.7e-5)) == []
+    (unstable,) = quality_warnings(None, 0.1, None, shape=dataclasses.replace(shape, stability=-1.4e-3))
     assert "no stable equilibrium" in unstable and "-0.0014" in unstable
 
 

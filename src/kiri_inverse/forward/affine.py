@@ -141,6 +141,12 @@ class Predicted:
     stability: float | None = None
 
     @property
+    def stable(self) -> bool | None:
+        """Whether the shape is a stable equilibrium (its :attr:`stability` above zero);
+        None where the model does not say."""
+        return None if self.stability is None else self.stability > 0.0
+
+    @property
     def buckled(self) -> npt.NDArray[np.bool_]:
         """Which ribbons have buckled: a rise at least ``FLAT_RISE`` of their length."""
         from ..defaults import FLAT_RISE

@@ -12,7 +12,8 @@ What is validated, against closed forms (``tests/forward/test_fe.py``,
 ``scripts/fe_ribbon.py``, ``outputs/fe-ribbon.md``): one pinned ribbon
 (:func:`pinned_ribbon`), its Euler load and, past it, its rise, end force and shape
 against the elastica; and the stability check (:meth:`_Model.lowest_eigenvalues`) on a
-straight ribbon, whose lowest stiffness eigenvalue falls as ``1 - P / P_E``. The whole sheet as cut is :mod:`kiri_inverse.forward.fe_sheet` (the
+straight ribbon, whose lowest stiffness eigenvalue falls as ``1 - P / P_E``. The whole
+sheet as cut is :mod:`kiri_inverse.forward.fe_sheet` (the
 ``fe`` forward model); ``docs/DEVELOPMENT.md`` (the finite-element reference) says where
 it stands.
 

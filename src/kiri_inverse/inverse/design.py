@@ -410,8 +410,7 @@ def design(
                     on_predicted = Surface(predicted.vertices, predicted.faces, CHECK_SAMPLES, CHECK_SEED)
                     distances = compare(on_predicted, predicted.backbone, on_target.result(), curves.backbone,
                                         oriented.length)
-            warnings = quality_warnings(distances, precursor.eps_re, strain, ribbons.material.name,
-                                        None if predicted is None else predicted.stability)
+            warnings = quality_warnings(distances, precursor.eps_re, strain, ribbons.material.name, predicted)
             if strict_quality and warnings:
                 raise DesignRuleError(f"{'; '.join(warnings)} ({term('strict_quality')})")
     except (MeshError, InfeasibleError, DesignRuleError) as error:

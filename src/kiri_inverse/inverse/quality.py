@@ -19,16 +19,17 @@ from __future__ import annotations
 
 from ..defaults import MAX_DEVIATION, MAX_STRAIN
 from ..fabrication.material import RibbonStrain
+from ..forward.affine import Predicted
 from ..forward.distance import Distances
 
 __all__ = ["quality_warnings"]
 
 
 def quality_warnings(distances: Distances | None, eps_re: float, strain: RibbonStrain | None,
-                     material_name: str = "the material", stability: float | None = None) -> list[str]:
+                     material_name: str = "the material", shape: Predicted | None = None) -> list[str]:
     """The warnings of a design: its check's ``distances`` (None without the check), the
-    strain it is stretched by, its ribbons' bending ``strain`` and the ``stability`` of
-    the checked shape (``Predicted.stability``; None where the model does not give it)."""
+    strain it is stretched by, its ribbons' bending ``strain`` and the checked ``shape``
+    (None without the check), which may be no stable equilibrium (``Predicted.stable``)."""
     warnings = []
     if distances is not None:
         worst = max(distances.to_target_max, distances.to_predicted_max)
@@ -46,7 +47,7 @@ def quality_warnings(distances: Distances | None, eps_re: float, strain: RibbonS
             f"to a peak strain of {100 * strain.worst:.2f} %, past the {100 * strain.allowable:.2f} % allowed for "
             f"{material_name}"
         )
-    if stability is not None and stability <= 0.0:
+    if shape is not None and shape.stable is False:
         warnings.append(f"the fe model's shape is no stable equilibrium (its stiffness' lowest eigenvalue is "
-                        f"{stability:.3g}): the sheet leaves it for another shape")
+                        f"{shape.stability:.3g}): the sheet leaves it for another shape")
     return warnings

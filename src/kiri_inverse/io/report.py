@@ -156,9 +156,9 @@ def path_line(predicted: Predicted) -> str:
 def stability_line(predicted: Predicted) -> str:
     """The summary's line on whether the fe model's shape is a stable equilibrium (the
     lowest eigenvalue of its tangent stiffness, the grip held, above zero)."""
-    if predicted.stability is None:
+    if predicted.stable is None:
         return "stability   not checked"
-    if predicted.stability > 0.0:
+    if predicted.stable:
         return f"stability   a stable equilibrium (the stiffness' lowest eigenvalue {predicted.stability:.3g})"
     return (f"stability   the stiffness' lowest eigenvalue is {predicted.stability:.3g}: no stable equilibrium, the "
             "sheet leaves this shape for another  ** UNSTABLE **")
