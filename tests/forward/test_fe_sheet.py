@@ -67,14 +67,32 @@ def test_the_stability_check_finds_ribbons_squeezed_flat_past_their_euler_loads_
     1e-9 of their lengths its ribbons stay squeezed flat (rises of a third of a
     millimetre, 50 times the force), each past its Euler load: no stable equilibrium. What
     it catches: eigenvalues of the least magnitude taken for the lowest (the engine's
-    ARPACK solver gives +9.8e-4 for the squeezed sheet, whose lowest is -1.52)."""
+    ARPACK solver gives +9.8e-4 for the squeezed sheet, whose lowest is -1.52). The
+    squeezed sheet is only checked here, not settled."""
     buckled = _circle(0.05).predicted
-    squeezed = _circle(0.05, imperfection=1e-9).predicted
+    squeezed = _circle(0.05, imperfection=1e-9, settlings=0).predicted
     assert buckled.rises.max() > 5.0 and squeezed.rises.max() < 1.0
     assert squeezed.force > 20 * buckled.force
     assert buckled.stability > 0.0 > squeezed.stability
     assert stability_line(buckled).startswith("stability   a stable equilibrium")
     assert stability_line(squeezed).endswith("** UNSTABLE **")
+
+
+@pytest.mark.slow
+def test_a_shape_that_is_no_stable_equilibrium_is_settled_to_one_that_is() -> None:
+    """The circle at 0.05 seeded by 1e-9 reaches the strain squeezed flat (12.3 N, its
+    lowest eigenvalue -1.52); pushed off and brought to rest with the grip held, its
+    ribbons buckle, its force falls to that of a buckled sheet, and the shape it ends at is
+    stable: a snap at 0.05, the path's last point the settled one. What it catches: no
+    settling (the squeezed shape returned), a push that never acts or that is still
+    acting at rest (a shape pushed aside, a force that is not the clamps')."""
+    buckled = _circle(0.05).predicted
+    settled = _circle(0.05, imperfection=1e-9).predicted
+    assert settled.stable and list(settled.snaps) == pytest.approx([0.05], rel=1e-9)
+    assert np.abs(settled.rises).min() > 1.0 and np.abs(settled.rises).max() > 5.0
+    assert buckled.force < settled.force < 2 * buckled.force
+    assert settled.path.strains[-2:] == pytest.approx([0.05, 0.05], rel=1e-9)
+    assert settled.path.forces[-2] > 10.0 and settled.path.forces[-1] == settled.force
 
 
 @pytest.mark.slow
@@ -180,7 +198,7 @@ def test_a_transient_bridge_ends_at_rest_on_the_static_path(monkeypatch) -> None
     assert np.max(np.abs(bridged.predicted.ribbons - static.predicted.ribbons)) < 1e-4 * static.predicted.rises.max()
     # The shape and its summary say where the sheet was carried on.
     assert not len(static.predicted.snaps)
-    assert f"stopped at strain {snaps[0]:.4f} and a damped transient" in path_line(bridged.predicted)
+    assert path_line(bridged.predicted).startswith(f"path        the sheet snaps at strain {snaps[0]:.4f}: ")
     assert path_line(static.predicted) == "path        followed statically to strain 0.0200"
 
 

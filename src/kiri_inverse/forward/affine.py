@@ -110,9 +110,9 @@ class Predicted:
     pops : (q,) float or None
         The side each ribbon pops to: +1 up, -1 down (None: all up).
     snaps : (b,) float or None
-        The fe model's strains where its static path stopped and a damped transient
-        carried the sheet on to a new equilibrium (where the sheet snaps); None in the
-        models that follow no path.
+        The fe model's strains where its static path stopped, or where its shape at the
+        strain asked was no stable equilibrium, and a damped transient carried the sheet
+        on to a new one (where the sheet snaps); None in the models that follow no path.
     path : Path or None
         The fe model's path to the shape; None in the models that follow no path.
     stability : float or None

@@ -125,8 +125,8 @@ class _Model:
         at 3000 degrees of freedom): the engine's own eigenvalue solvers give those of
         the least magnitude, which miss an unstable state's (measured: a circle whose
         ribbons stay squeezed flat past their Euler loads, +9.8e-4 against -1.52).
-        It leaves the model fit only to be wiped: the held degrees of freedom have a
-        pattern of their own, the analysis is replaced and one step of it taken."""
+        It takes one step of its own analysis (which corrects the state by its residual's
+        step) and removes that analysis: set one up again to go on."""
         from scipy.linalg import eigh
 
         ops = self.ops
@@ -146,6 +146,9 @@ class _Model:
         entries = np.asarray(ops.printA("-ret"), dtype=float)
         size = math.isqrt(entries.size)
         stiffness = entries.reshape(size, size)
+        ops.remove("loadPattern", _HELD_PATTERN)
+        ops.remove("timeSeries", _HELD_PATTERN)
+        ops.wipeAnalysis()
         return eigh(0.5 * (stiffness + stiffness.T), eigvals_only=True, subset_by_index=[0, count - 1])
 
     def step(self, increment: float, control: tuple[int, int] | None = None) -> bool:

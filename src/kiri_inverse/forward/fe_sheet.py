@@ -13,9 +13,12 @@ step doubled while it converges, halved when it does not). Where a step does not
 however it is halved (the static path stops: a limit point or a branch the sheet leaves),
 a damped transient carries it on (:meth:`_SheetModel.bridge`: the grip moved a little
 farther and held, every node given a mass and damped, until the sheet is at rest) and the
-static path resumes from there; the strains where that happened are the shape's
-``snaps``. A run that does not reach the strain asked raises, with the strain it reached,
-and gives no shape.
+static path resumes from there. At the strain asked, the shape is checked to be a stable
+equilibrium (the lowest eigenvalue of the tangent stiffness, the grip held); where it is
+not, every node is pushed by a small random force and the same damped transient brings
+the sheet to rest, the grip held (:meth:`_SheetModel.settle`), and it is checked again:
+the strains of both kinds of snap are the shape's ``snaps``. A run that does not reach
+the strain asked raises, with the strain it reached, and gives no shape.
 
 Where it stands is in ``docs/DEVELOPMENT.md`` (the finite-element reference) and the
 README's table: with the cut file's necked tabs it reaches the paper's strains on the
@@ -75,6 +78,14 @@ BRIDGE_MASS, BRIDGE_DAMPING, BRIDGE_NEWMARK = 1e-6, 1e3, (0.6, 0.3025)
 BRIDGE_ALGORITHMS, BRIDGE_TOLERANCE, BRIDGE_ITERATIONS = (("KrylovNewton",),), 1e-6, 30
 BRIDGE_FIRST, BRIDGE_SHORTEST, BRIDGE_LONGEST, BRIDGE_GROWTH = 1e-3, 1e-9, 64.0, 1.5
 BRIDGE_SETTLED, BRIDGE_STEPS = 1e-5, 800
+#: Where the shape at the strain asked is no stable equilibrium (:meth:`_SheetModel.stability`
+#: below zero) it is settled (:meth:`_SheetModel.settle`), up to :data:`SETTLINGS` times:
+#: every node pushed by a random force (each of x, y and z normal, this spread in N, this
+#: seed) over the bridge's ramp, then brought to rest by the bridge's damped transient with
+#: the grip held. Measured on the vase's Eq. 4 design: pushes of 1e-4 and 1e-6 N both came
+#: to rest at the same shape (2.33 mm from the unstable one), a stable one.
+SETTLE_PUSH, SETTLE_SEED, SETTLINGS = 1e-4, 1, 3
+_PUSH_PATTERN = 10**6 + 1  # the push's load pattern: a tag no other pattern reaches
 
 
 class _SheetModel(_Model):
@@ -110,6 +121,31 @@ class _SheetModel(_Model):
         """The grip's force (N): the clamped end's reaction along x."""
         self.ops.reactions()
         return -sum(self.ops.nodeReaction(tag, 1) for tag in self.fixed)
+
+    def stability(self) -> float:
+        """The lowest eigenvalue of the tangent stiffness with the grip held
+        (:meth:`~kiri_inverse.forward.fe._Model.lowest_eigenvalues`); the sheet's analysis
+        set up again after it."""
+        (lowest,) = self.lowest_eigenvalues(1, [(self.grip, 1)])
+        self.analysis()
+        return float(lowest)
+
+    def settle(self) -> bool:
+        """Take the sheet from an equilibrium that is not stable to one nearby that is: every
+        node pushed by a random force (:data:`SETTLE_PUSH`, :data:`SETTLE_SEED`) rising and
+        falling over :data:`BRIDGE_RAMP` s, then at rest again by :meth:`bridge`, the grip
+        held where it is. False when it does not come to rest."""
+        ops = self.ops
+        ops.timeSeries("Path", _PUSH_PATTERN, "-time", 0.0, BRIDGE_RAMP / 2, BRIDGE_RAMP, 1e6,
+                       "-values", 0.0, 1.0, 0.0, 0.0)
+        ops.pattern("Plain", _PUSH_PATTERN, _PUSH_PATTERN)
+        random = np.random.default_rng(SETTLE_SEED)
+        for node in ops.getNodeTags():
+            ops.load(node, *random.normal(0.0, SETTLE_PUSH, 3), 0.0, 0.0, 0.0)
+        settled = self.bridge(0.0)
+        ops.remove("loadPattern", _PUSH_PATTERN)
+        ops.remove("timeSeries", _PUSH_PATTERN)
+        return settled
 
     def bridge(self, travel: float) -> bool:
         """Carry the sheet past a stop of the static path: the grip moved ``travel`` (mm)
@@ -198,8 +234,9 @@ class Simulation:
         How each ribbon ends (in the order of ``predicted.stations``).
 
     The strains where the static path stopped and a damped transient carried the sheet on
-    (:meth:`_SheetModel.bridge`) are ``predicted.snaps``; the step after each is the
-    bridge's end.
+    (:meth:`_SheetModel.bridge`), and the strain asked where its shape was no stable
+    equilibrium and was settled (:meth:`_SheetModel.settle`), are ``predicted.snaps``; the
+    step after each is the transient's end (a settled shape's at the same strain).
     """
 
     predicted: Predicted
@@ -302,6 +339,7 @@ def simulate(
     bridges: int = BRIDGES,
     planar: bool = False,
     stability: bool = True,
+    settlings: int = SETTLINGS,
 ) -> Simulation:
     """Pull the sheet as cut to strain ``eps`` and return its shape and path.
 
@@ -337,13 +375,18 @@ def simulate(
         without its cap (``mechanics.solve(..., cap=math.inf)``); for comparisons.
     stability : bool
         Whether to check that the shape is a stable equilibrium (``predicted.stability``,
-        a few seconds; None without it): the tuned design's searches leave it out.
+        a few seconds; None without it) and settle it where it is not: the tuned design's
+        searches leave it out.
+    settlings : int
+        How many times a shape that is no stable equilibrium may be settled
+        (:meth:`_SheetModel.settle`, each a snap at ``eps``); 0: only checked.
 
     Raises
     ------
     InfeasibleError
-        A strain that is not positive, a clamp that holds no node, or a run that does not
-        converge (the message gives the strain reached); no shape is returned then.
+        A strain that is not positive, a clamp that holds no node, a run that does not
+        converge (the message gives the strain reached) or a shape settled that does not
+        come to rest; no shape is returned then.
     """
     from shapely.geometry import Point
 
@@ -386,6 +429,16 @@ def simulate(
     shortest = float(np.min(layout.lengths))
     increment = min(nominal, np.pi**2 * (imperfection * shortest) ** 2 / shortest)
     reached, bridged = 0.0, []
+
+    def record(carried: bool) -> None:  # the path's point where the sheet stands
+        strains.append(reached / span)
+        # A bridge's end is read from the clamps (the new pattern's load factor is only
+        # applied at its first step); a static step's is its load factor, the grip's force.
+        forces.append(model.force() if carried else float(ops.getLoadFactor(model.pattern)))
+        rises, _ = _rises(model, layout)
+        flat.append(rises < FLAT_RISE * layout.lengths)
+        sags.append(_sag(model, layout))
+
     while travel - reached > 1e-9 * travel:
         carried = False
         if model.pull(min(increment, travel - reached)):
@@ -402,19 +455,28 @@ def simulate(
             raise InfeasibleError(f"the finite-element simulation did not converge past strain {reached / span:.4g}"
                                   f" (asked {eps:.4g}{tried})", reached=reached / span)
         reached = ops.nodeDisp(model.grip, 1)
-        strains.append(reached / span)
-        # A bridge's end is read from the clamps (the new pattern's load factor is only
-        # applied at its first step); a static step's is its load factor, the grip's force.
-        forces.append(model.force() if carried else float(ops.getLoadFactor(model.pattern)))
-        rises, _ = _rises(model, layout)
-        flat.append(rises < FLAT_RISE * layout.lengths)
-        sags.append(_sag(model, layout))
-    path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
-    predicted = _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path)
-    ends = _ribbon_ends(model, layout)
-    if stability:  # last: it leaves the model fit only for wiping
-        (lowest,) = model.lowest_eigenvalues(1, [(model.grip, 1)])
-        predicted = dataclasses.replace(predicted, stability=float(lowest))
+        record(carried)
+
+    def shape() -> tuple[Predicted, RibbonEnds]:  # read before a check, whose step moves the state a little
+        path = Path(strains=np.array(strains), forces=np.array(forces), flat=np.array(flat), sags=np.array(sags))
+        return _predicted(model, layout, boundary, eps, pop, samples, x_low, centre, bridged, path), \
+            _ribbon_ends(model, layout)
+
+    predicted, ends = shape()
+    lowest = model.stability() if stability else None
+    for _ in range(settlings if stability else 0):
+        if lowest > 0.0:
+            break
+        if not model.settle():
+            ops.wipe()
+            raise InfeasibleError(f"the finite-element shape at strain {eps:.4g} is no stable equilibrium (its"
+                                  f" stiffness' lowest eigenvalue {lowest:.3g}) and did not come to rest when"
+                                  " pushed off it", reached=reached / span)
+        bridged.append(reached / span)
+        record(True)
+        predicted, ends = shape()
+        lowest = model.stability()
+    predicted = dataclasses.replace(predicted, stability=lowest)
     ops.wipe()
     return Simulation(predicted=predicted, nodes=model.nodes, elements=model.elements, ends=ends)
 

@@ -146,11 +146,12 @@ def design_summary(design: Design) -> str:
 
 def path_line(predicted: Predicted) -> str:
     """The summary's line on the fe model's path: followed statically all the way, or
-    carried on past stops by a damped transient (where the sheet snaps)."""
+    carried on by a damped transient where the sheet snaps (where the static path stopped,
+    or where the shape at the strain asked was no stable equilibrium)."""
     if predicted.snaps is None or not len(predicted.snaps):
         return f"path        followed statically to strain {predicted.eps:.4f}"
-    return (f"path        the static path stopped at strain {', '.join(f'{s:.4f}' for s in predicted.snaps)} and a "
-            "damped transient carried the sheet on each time (it snaps there)")
+    return (f"path        the sheet snaps at strain {', '.join(f'{s:.4f}' for s in predicted.snaps)}: where the"
+            " static path stopped, or the shape was no stable equilibrium, a damped transient carried it on")
 
 
 def stability_line(predicted: Predicted) -> str:
