@@ -26,9 +26,10 @@ Writes outputs/fe-reference.md (the README's table between its generated markers
    (:meth:`kiri_inverse.forward.affine.Predicted.off_branch`).
 
 Every finite-element run is timed beside the mechanics model's solve of the same sheet.
-The rows run in two processes at once; it takes over two hours on two cores (the
-circle's, the spheroid's and the vase's at half the element sizes each half an hour or
-more, their transient bridges crawling). With ``--keep FOLDER`` each row's result is
+The rows run in two processes at once, the runs at half the element sizes first (the
+vase's there took an hour and a half), so that the two processes end together; it takes
+over two hours on two cores (the circle's and the spheroid's each half an hour or more,
+their transient bridges crawling). With ``--keep FOLDER`` each row's result is
 kept there as it is done, and a row found there is not run again: a run stopped part way
 resumes where it was (empty the folder after a change to the models).
 """
@@ -306,8 +307,10 @@ def main() -> None:
     jobs = ([("basic", case) for case in BASIC] + [("design", (name, method)) for name in TARGETS for method in METHODS]
             + [("mesh", (name, element, segments)) for name in MESHED for element, segments in
                ((fe_sheet.ELEMENT, fe_sheet.SEGMENTS), (fe_sheet.ELEMENT / 2, 2 * fe_sheet.SEGMENTS))])
-    with Pool(PROCESSES) as pool:  # each job its own engine's model; the longest (the basic sheets) first
-        done = dict(zip(jobs, pool.starmap(run, [(job, keep) for job in jobs], chunksize=1), strict=True))
+    # The runs at half the element sizes first, then in the tables' order.
+    order = sorted(jobs, key=lambda job: not (job[0] == "mesh" and job[1][1] < fe_sheet.ELEMENT))
+    with Pool(PROCESSES) as pool:  # each job its own engine's model
+        done = dict(zip(order, pool.starmap(run, [(job, keep) for job in order], chunksize=1), strict=True))
     basic, paths = zip(*(done[job] for job in jobs if job[0] == "basic"), strict=True)
     basic = [row[:2] + [held(case[0], case[2])] + row[2:6] + [sagged(path)] + row[6:]
              for row, case, path in zip(basic, BASIC, paths, strict=True)]

@@ -10,8 +10,8 @@ the largest rise, the target -> shape RMS (% of the target's length), where a tr
 carried it past a stop of its static path, how far its shape is from the default run's
 (the RMS of the distances both ways, % of the target's length, and the largest move of
 any vertex, mm: the meshes are the same), whether its shape is a stable equilibrium (the
-lowest eigenvalue of its tangent stiffness, the grip held: ``Predicted.stability``) and
-its time. Writes outputs/fe-steps.md; the
+lowest eigenvalue of its tangent stiffness, the grip held: ``Predicted.stability``; a
+shape that is not is settled first, a snap at eps_re) and its time. Writes outputs/fe-steps.md; the
 runs go in two processes at once (about forty minutes on two cores, the two that do not
 reach their strain the longest).
 """
@@ -75,7 +75,8 @@ def main() -> None:
         f"travel in {fe_sheet.STEPS} nominal steps (the default) and in half and twice as many. The target -> shape "
         "RMS, % of the target's length; from the default run's shape: the RMS of the distances both ways, % of the "
         "target's length, and the largest move of any vertex (mm); stability: the lowest eigenvalue of the sheet's "
-        "tangent stiffness at the shape, the grip held (below zero: no stable equilibrium):",
+        "tangent stiffness at the shape, the grip held (below zero: no stable equilibrium; a shape that is not is settled, "
+        "a snap at eps_re, and checked again):",
         "",
         *table(["design", "steps", "force (N)", "largest rise (mm)", "RMS (%)", "snaps at",
                 "from the default run's shape (%, mm)", "stability", "seconds"], rows),

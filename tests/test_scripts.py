@@ -51,20 +51,17 @@ def test_the_fe_load_steps_default_runs_are_the_fe_references_default_mesh_runs(
     assert len(_rows(steps, "vase")) == len(_rows(steps, "droplet")) == 3
 
 
-def test_the_readmes_word_on_the_fe_droplets_stability_is_what_its_load_steps_table_says():
-    """The README says the fe droplet ends at no stable equilibrium in the default steps
-    and at a stable one in half as many, and the vase at no stable one either in the
-    default steps and twice as many: so does outputs/fe-steps.md's stability column."""
+def test_the_readmes_word_on_the_fe_droplets_load_steps_is_what_their_table_says():
+    """The README says how far the fe droplet's shape in the default load steps (settled
+    at eps_re) is from the stable shape it comes to in half as many: so does
+    outputs/fe-steps.md, where every shape the runs reach is a stable equilibrium and the
+    runs in the default steps snap at the strain asked (where they were settled)."""
     from kiri_inverse.forward import fe_sheet
 
     steps = (ROOT / "outputs" / "fe-steps.md").read_text()
-
-    def stable(name: str, count: int) -> str:
-        (row,) = [row for row in _rows(steps, name) if row[1] == f"{count}"]
-        return row[7].split(", ")[1]
-
-    default = fe_sheet.STEPS
-    assert [stable("droplet", default), stable("droplet", default // 2)] == ["unstable", "stable"]
-    assert [stable("vase", default), stable("vase", 2 * default)] == ["unstable", "unstable"]
+    reached = [row for name in ("vase", "droplet") for row in _rows(steps, name) if not row[2].startswith("no shape")]
+    assert len(reached) == 4 and all(row[7].endswith(", stable") for row in reached)
+    (half,) = [row for row in _rows(steps, "droplet") if row[1] == f"{fe_sheet.STEPS // 2}"]
+    apart = float(half[6].split(" / ")[0])
     readme = " ".join((ROOT / "README.md").read_text().split())
-    assert "it ends at no stable equilibrium" in readme and "that is no stable equilibrium either" in readme
+    assert f"settled at eps_re, is {apart:.2f} % of its length from the stable shape it comes to in half" in readme
