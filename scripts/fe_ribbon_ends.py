@@ -6,8 +6,9 @@ The fe sheet's ribbons are joined rigidly to a boundary ribbon that can twist; t
 mechanics model's are pinned elastica. For the paper's three basic precursors on the fe
 model's static path (the square 60 mm at 0.30, the circle 60 mm at 0.20, the paper-like
 biconcave sheet at 1.0 with 0.75 mm ribbons; short of the strains where the square's and
-the circle's paths stop), each buckled ribbon's ends (``fe_sheet.RibbonEnds``) against
-the closed forms at its own k (from its chord ratio):
+the circle's paths stop; the shapes as the path comes to them, not settled), each
+buckled ribbon's ends (``fe_sheet.RibbonEnds``) against the closed forms at its own k
+(from its chord ratio):
 
 - the end force over the pinned elastica's ``4 EI K^2 / L^2`` (a clamped strip's is 4);
 - the out-of-plane moment at the end over a clamped strip's ``EI 8 k K / L`` (pinned: 0);
@@ -92,9 +93,13 @@ def _sheet(name: str, width: float) -> tuple[Pattern, Ribbons, list[np.ndarray]]
 
 @functools.cache
 def _fe(name: str, eps: float, width: float, planar: bool = False) -> fe_sheet.Simulation:
-    """The fe model's run of a sheet on its static path (each run once, whichever table asks)."""
+    """The fe model's run of a sheet on its static path (each run once, whichever table asks),
+    its shape as the path comes to it: checked, not settled (``settlings=0``; the circle's
+    at 0.20 is no stable equilibrium, and settled its grip force is 0.3907 N, its
+    ribbons' median k 0.505)."""
     pattern, ribbons, tabs = _sheet(name, width)
-    return fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=planar)
+    return fe_sheet.simulate(pattern.boundary, pattern.stations, eps, ribbons, tabs, bridges=0, planar=planar,
+                             settlings=0)
 
 
 @functools.cache
