@@ -32,9 +32,12 @@ Then the tuned design's search on the shipped vase and droplet, its mechanics so
 Newton's method and by SLSQP (as before Newton's method), in turn ``--tuned-runs`` times.
 
 Last, the check of a shipped design under the fe model beside the mechanics model: the
-shipped vase's Eq. 4 design at its eps_re, the two models' predictions
-(:func:`kiri_inverse.forward.models.predict`) run in turn ``--fe-runs`` times (needs the
-``fe`` extra): each model's median seconds and the median of the pairs' ratios.
+shipped vase's Eq. 4 design at its eps_re, the fe model's prediction
+(:func:`kiri_inverse.forward.models.predict`) as a design's check runs it (checked for
+stability, and settled where it is no stable equilibrium), the fe model's static path
+alone (``stability=False``) and the mechanics model's, run in turn ``--fe-runs`` times
+(needs the ``fe`` extra): each one's median seconds, the median of the fe check's and the
+mechanics model's pairs' ratios, and how many times each fe check settled its shape.
 """
 
 from __future__ import annotations
@@ -358,8 +361,8 @@ def tuned_lines(runs: int) -> list[str]:
 
 
 def fe_lines(runs: int) -> list[str]:
-    """The fe model's check of the shipped vase beside the mechanics model's (Markdown
-    lines): the two predictions run in turn ``runs`` times."""
+    """The fe model's check of the shipped vase, its static path alone and the mechanics
+    model's prediction (Markdown lines): the three run in turn ``runs`` times."""
     from importlib.util import find_spec
 
     from kiri_inverse import design
@@ -368,22 +371,33 @@ def fe_lines(runs: int) -> list[str]:
     if find_spec("openseespy") is None:
         return ["The fe model's check: not timed (the `fe` extra is not installed)."]
     made = design(ROOT / "targets" / "vase.stl", check=False)
-    seconds: dict[str, list[float]] = {"fe": [], "mechanics": []}
+    runs_of = {  # what is timed: the fe check as a design's check runs it, its static path alone, mechanics
+        "fe": {"model": "fe"},
+        "fe, static path only (`stability=False`)": {"model": "fe", "stability": False},
+        "mechanics": {"model": "mechanics"},
+    }
+    seconds: dict[str, list[float]] = {name: [] for name in runs_of}
+    settlings = []  # the fe check's: its snaps at the strain asked
     for _ in range(runs):
-        for model in seconds:  # in turn, so that both see the machine alike
+        for name, options in runs_of.items():  # in turn, so that all see the machine alike
             start = time.perf_counter()
-            predict(made.pattern, made.eps_re, model, made.material)
-            seconds[model].append(time.perf_counter() - start)
+            shape = predict(made.pattern, made.eps_re, material=made.material, **options)
+            seconds[name].append(time.perf_counter() - start)
+            if name == "fe":
+                settlings.append(int(np.sum(shape.snaps > (1.0 - 1e-6) * made.eps_re)))
     ratios = [fe / mechanics for fe, mechanics in zip(seconds["fe"], seconds["mechanics"])]
     lines = [
         f"The check of a shipped design under the fe model: the vase's Eq. 4 design at eps_re {made.eps_re:.3f} "
-        f"({len(made.pattern.stations)} ribbons), the fe and the mechanics predictions run in turn {runs} times:",
+        f"({len(made.pattern.stations)} ribbons), the fe check (its run, the stability check and, where the "
+        "shape is no stable equilibrium, its settling), the fe model's static path alone and the mechanics "
+        f"prediction, run in turn {runs} times:",
         "",
         "| model | seconds (median) |",
         "| --- | --- |",
-        *(f"| {model} | {statistics.median(values):.2f} |" for model, values in seconds.items()),
+        *(f"| {name} | {statistics.median(values):.2f} |" for name, values in seconds.items()),
         "",
-        f"fe / mechanics: {statistics.median(ratios):.0f}x (median of the pairs' ratios).",
+        f"fe / mechanics: {statistics.median(ratios):.0f}x (median of the pairs' ratios). Settlings in each "
+        f"fe check: {', '.join(map(str, settlings))}.",
     ]
     print(*lines, sep="\n", file=sys.stderr)
     return lines

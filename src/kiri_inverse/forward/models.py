@@ -54,7 +54,8 @@ def predict(
     static path a damped transient may carry it past (default
     :data:`~kiri_inverse.forward.fe_sheet.BRIDGES`; 0: the static path only); ``stability``,
     whether the fe model checks that its shape is a stable equilibrium
-    (``Predicted.stability``, a few seconds).
+    (``Predicted.stability``, a few seconds) and settles it where it is not (minutes: see
+    :func:`~kiri_inverse.forward.fe_sheet.simulate`).
 
     Raises
     ------
