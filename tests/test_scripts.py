@@ -65,3 +65,19 @@ def test_the_readmes_word_on_the_fe_droplets_load_steps_is_what_their_table_says
     apart = float(half[6].split(" / ")[0])
     readme = " ".join((ROOT / "README.md").read_text().split())
     assert f"settled at eps_re, is {apart:.2f} % of its length from the stable shape it comes to in half" in readme
+
+
+def test_the_fe_tuned_tables_eq4_and_mechanics_tuned_designs_are_the_fe_references(monkeypatch) -> None:
+    """A sanity check, not a validation: outputs/fe-tuned.md checks the droplet's and the
+    vase's Eq. 4 designs and their designs tuned under the mechanics model under the fe
+    model, as outputs/fe-reference.md does: the same distances (target -> shape RMS,
+    shape -> target RMS, the largest of both ways). It fails when the fe model changes
+    and only one of the two scripts is run again."""
+    reference = (ROOT / "outputs" / "fe-reference.md").read_text()
+    tuned = (ROOT / "outputs" / "fe-tuned.md").read_text()
+    monkeypatch.syspath_prepend(str(ROOT / "scripts"))  # fe_tuned imports compare_methods
+    for name in load_script("scripts/fe_tuned.py", monkeypatch).TARGETS:
+        (row,) = _rows(tuned, name)
+        for method, cell in (("eq4", row[1]), ("tuned", row[2])):
+            (checked,) = [line for line in _rows(reference, name) if line[1] == method]
+            assert cell == checked[5].split(")")[0] + ")"

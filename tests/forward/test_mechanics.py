@@ -413,6 +413,27 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
     assert all(float(row[column]) > 0 for row in rows for column in (7, 8, 9, 10))  # the solves' seconds
 
 
+def test_the_benchmark_against_the_code_before_solves_what_this_code_solves(monkeypatch, tmp_path):
+    # A sanity check of benchmarks/before.py, not of the model: its fresh process, run on
+    # this code alone, finds the circle's and the biconcave sheet's energies that solve
+    # finds here, with their ribbon counts; and the commit it compares with is in the history.
+    import subprocess
+
+    from ..conftest import ROOT, load_script
+
+    script = load_script("benchmarks/before.py", monkeypatch)
+    monkeypatch.setattr(script, "VERSIONS", script.VERSIONS[:1])
+    rows = [line.split(" | ") for line in script.solve_lines({"now": ROOT / "src"}, 1, tmp_path)
+            if line.startswith(("| circle", "| biconcave"))]
+    spec = paper_biconcave()
+    for row, (outline, eps, width) in zip(rows, [(precursor_outline("circle:60"), 0.30, 1.5),
+                                                     (biconcave(*spec), 1.0, 0.75)], strict=True):
+        pattern = make_pattern(outline, width, width)
+        energy = solve(pattern.boundary, pattern.stations, eps, Ribbons(PET, width, width)).energy
+        assert int(row[2]) == len(pattern.stations) and row[3].endswith(f"({energy:.4f})")
+    assert subprocess.run(["git", "-C", str(ROOT), "cat-file", "-e", f"{script.BEFORE}^{{commit}}"]).returncode == 0
+
+
 def test_the_cap_tables_critical_strains_are_shipped_and_cap_one_is_the_model_as_it_is(monkeypatch):
     # A sanity check, not a validation: outputs/fe-ribbon-ends.md's row of the biconcave
     # sheet's critical strain at each scaled cap is what scripts/fe_ribbon_ends.py makes
