@@ -81,3 +81,21 @@ def test_the_fe_tuned_tables_eq4_and_mechanics_tuned_designs_are_the_fe_referenc
         for method, cell in (("eq4", row[1]), ("tuned", row[2])):
             (checked,) = [line for line in _rows(reference, name) if line[1] == method]
             assert cell == checked[5].split(")")[0] + ")"
+
+
+def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says() -> None:
+    """docs/FORWARD.md's figures of the designs checked under the fe model (Eq. 4 and
+    tuned under the mechanics model, nearer; the search under the fe model, its
+    evaluations and where it ended) are outputs/fe-tuned.md's."""
+    tuned = (ROOT / "outputs" / "fe-tuned.md").read_text()
+    docs = " ".join((ROOT / "docs" / "FORWARD.md").read_text().split())
+    (droplet,), (vase,) = _rows(tuned, "droplet"), _rows(tuned, "vase")
+    rms = {name: [cell.split()[0] for cell in row[1:]] for name, row in (("droplet", droplet), ("vase", vase))}
+    evaluations = {name: row[3].split("); ")[1].split()[0] for name, row in (("droplet", droplet), ("vase", vase))}
+    limit = tuned.split("past ")[1].split(" s:")[0]
+    assert all(float(eq4) > float(mechanics) for eq4, mechanics, _ in rms.values())  # as the docs say: nearer
+    assert (f"the droplet {rms['droplet'][1]} against {rms['droplet'][0]} %, the vase {rms['vase'][1]} against "
+            f"{rms['vase'][0]} %); within a search limit of {limit} s the search under the fe model made "
+            f"{evaluations['droplet']} evaluations on the droplet and {evaluations['vase']} on the vase and ended no "
+            f"nearer by the check's measure (the droplet {rms['droplet'][2]} %, the vase {rms['vase'][2]} %") in docs
+    assert all(float(fe) >= float(mechanics) for _, mechanics, fe in rms.values())  # "no nearer"
