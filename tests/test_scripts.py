@@ -99,3 +99,22 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
             f"{evaluations['droplet']} evaluations on the droplet and {evaluations['vase']} on the vase and ended no "
             f"nearer by the check's measure (the droplet {rms['droplet'][2]} %, the vase {rms['vase'][2]} %") in docs
     assert all(float(fe) >= float(mechanics) for _, mechanics, fe in rms.values())  # "no nearer"
+
+
+def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
+    """docs/BENCHMARK.md's figures of the floor at 10^6 faces and docs/DEVELOPMENT.md's
+    speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's."""
+    import re
+
+    bench = (ROOT / "outputs" / "benchmark.md").read_text()
+    speed = " ".join((ROOT / "docs" / "BENCHMARK.md").read_text().split())
+    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    fixed, floor, times = re.search(r"the files\) (\S+) s, .*: (\S+) s\. End to end is (\S+) times that", bench).groups()
+    goal = re.search(r"20 times as fast as the heat build would be (\S+) s end to end", bench).group(1)
+    assert (f"({goal} s, against fixed costs of {fixed} s and a floor of {floor} s in the last run, where the "
+            f"command took {times} times the floor)") in speed
+    solves = [row for row in _rows(bench, "circle:60") + _rows(bench, "biconcave:40x48.33:21.04") if len(row) == 12]
+    circle = [int(row[11].split("x")[0]) for row in solves if row[0] == "circle:60"]  # cold, over SLSQP
+    (biconcave,) = [row for row in solves if row[0] != "circle:60"]
+    assert f"{min(circle)} to {max(circle)} times faster cold on the circle" in development
+    assert f"and {biconcave[11].split('x')[0]} times on the biconcave sheet" in development
