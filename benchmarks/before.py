@@ -1,9 +1,9 @@
-"""Benchmark: the mechanics path against the code as it was before it was made fast.
+"""Benchmark: the mechanics path against an earlier version of it.
 
     python benchmarks/before.py [--solve-runs 3] [--tuned-runs 1] [--out outputs/benchmark-before.md]
 
-The code before is the commit :data:`BEFORE`, the last one before the mechanics solve's
-BLAS threads, Newton's method and the tuned design's warm starts; ``git archive`` takes
+The earlier version ("before") is the commit :data:`BEFORE`, the mechanics path without
+its solve's BLAS threads, Newton's method and the tuned design's warm starts; ``git archive`` takes
 its ``src`` out into a temporary folder, and it runs from there on this environment's
 packages (it imports none that this code does not). Each case runs in a fresh process,
 the versions in turn, so that all see the machine alike; the code before twice, as it
@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-#: The code before the mechanics path was made fast (2026-12-18).
+#: The earlier version: the mechanics path without its BLAS threads, Newton's method and warm starts.
 BEFORE = "d03558e4f4bdad5ce45489dd8fd2cfed1e888ccb"
 
 # One solve of the mechanics model from the affine start, after a coarse one that makes
@@ -172,7 +172,7 @@ def main() -> None:
             "# The mechanics path, now and before",
             "",
             f"Made by `python benchmarks/before.py` on {time.strftime('%Y-%m-%d')}: this code against the commit "
-            f"{BEFORE[:7]} (the mechanics path before it was made fast), each case in a fresh process, the versions "
+            f"{BEFORE[:7]} (the mechanics path without its BLAS threads, Newton's method and warm starts), each case in a fresh process, the versions "
             f"in turn, on a machine ({os.cpu_count()} cores, Python {sys.version.split()[0]}).",
         ]
         if args.solve_runs > 0:

@@ -103,7 +103,8 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
 
 def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     """docs/BENCHMARK.md's figures of the floor at 10^6 faces and docs/DEVELOPMENT.md's
-    speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's."""
+    speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's;
+    docs/BENCHMARK.md's speed-ups over the code before are outputs/benchmark-before.md's."""
     import re
 
     bench = (ROOT / "outputs" / "benchmark.md").read_text()
@@ -118,3 +119,10 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     (biconcave,) = [row for row in solves if row[0] != "circle:60"]
     assert f"{min(circle)} to {max(circle)} times faster cold on the circle" in development
     assert f"and {biconcave[11].split('x')[0]} times on the biconcave sheet" in development
+    before = (ROOT / "outputs" / "benchmark-before.md").read_text()
+    solved = [_rows(before, "circle:60")[0], _rows(before, "biconcave:40x48.33:21.04")[0]]
+    tuned = [_rows(before, "vase")[0], _rows(before, "droplet")[0]]
+    assert (f"the solves {solved[0][7][:-1]} and {solved[1][7][:-1]} times as fast as before on one thread "
+            f"({solved[0][6][:-1]} and {solved[1][6][:-1]} times on the default threads), the tuned command "
+            f"{tuned[0][3][:-1]} and {tuned[1][3][:-1]} times ({tuned[0][1].split()[0]} and "
+            f"{tuned[1][1].split()[0]} s)") in speed
