@@ -104,7 +104,8 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
 def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     """docs/BENCHMARK.md's figures of the floor at 10^6 faces and docs/DEVELOPMENT.md's
     speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's;
-    docs/BENCHMARK.md's speed-ups over the code before are outputs/benchmark-before.md's."""
+    docs/REFERENCE.md's time of the fe check and docs/BENCHMARK.md's speed-ups over the
+    earlier version are outputs/benchmark.md's and outputs/benchmark-before.md's."""
     import re
 
     bench = (ROOT / "outputs" / "benchmark.md").read_text()
@@ -119,6 +120,9 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     (biconcave,) = [row for row in solves if row[0] != "circle:60"]
     assert f"{min(circle)} to {max(circle)} times faster cold on the circle" in development
     assert f"and {biconcave[11].split('x')[0]} times on the biconcave sheet" in development
+    checked, static = (float(_rows(bench, name)[0][1]) for name in ("fe", "fe, static path only (`stability=False`)"))
+    reference = " ".join((ROOT / "docs" / "REFERENCE.md").read_text().split())
+    assert f"the shipped vase's Eq. 4 design {checked / 60:.1f} min, its static path alone {static:.0f} s" in reference
     before = (ROOT / "outputs" / "benchmark-before.md").read_text()
     solved = [_rows(before, "circle:60")[0], _rows(before, "biconcave:40x48.33:21.04")[0]]
     tuned = [_rows(before, "vase")[0], _rows(before, "droplet")[0]]
