@@ -93,65 +93,72 @@ def _run(source: Path, extra: dict[str, str], *arguments: str) -> tuple[float, s
     return seconds, out.stdout
 
 
+def _in_turn(versions, runs: int, call) -> tuple[dict[str, float], dict[str, str]]:
+    """``call(key, extra)`` -> (seconds, what it found) for each of ``versions`` in turn,
+    ``runs`` times: each version's median seconds and what it found last."""
+    seconds: dict[str, list[float]] = {name: [] for name, _, _ in versions}
+    found = {}
+    for _ in range(runs):
+        for name, key, extra in versions:
+            spent, found[name] = call(key, extra)
+            seconds[name].append(spent)
+    return {name: statistics.median(values) for name, values in seconds.items()}, found
+
+
+def _table(caption: str, first: list[str], versions) -> list[str]:
+    """A table's caption and head: the ``first`` columns, each version's seconds, the speed-ups."""
+    names = [name for name, _, _ in versions]
+    head = [*first, *(f"{name} (s)" for name in names), *(f"speed-up over {name}" for name in names[1:])]
+    return [caption, "", f"| {' | '.join(head)} |", "|" + " --- |" * len(head)]
+
+
+def _row(first: list[str], median: dict[str, float], found: dict[str, str], digits: int) -> str:
+    """A table's row: the ``first`` cells, each version's seconds (what it found in brackets),
+    the speed-ups of the first version over each other."""
+    now = next(iter(median.values()))
+    cells = [*first, *(f"{seconds:.{digits}f} ({found[name]})" for name, seconds in median.items()),
+             *(f"{seconds / now:.0f}x" for seconds in list(median.values())[1:])]
+    return f"| {' | '.join(cells)} |"
+
+
 def solve_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
     from kiri_inverse.forward.primitives import biconcave, paper_biconcave, precursor_outline
 
     spec = paper_biconcave()
     cases = [("circle:60", precursor_outline("circle:60"), 0.30, 1.5, 1.5),
              (f"biconcave:{spec[0]:g}x{spec[1]:.2f}:{spec[2]:.2f}", biconcave(*spec), 1.0, 0.75, 0.75)]
-    names = [name for name, _, _ in VERSIONS]
-    lines = [
-        f"The mechanics model's solve from the affine start (median of {runs}, the versions in turn); the energy "
-        "(N mm) each version finds in brackets:",
-        "",
-        f"| sheet | strain | ribbons | {' | '.join(f'{name} (s)' for name in names)} | "
-        f"{' | '.join(f'speed-up over {name}' for name in names[1:])} |",
-        "| --- | --- | --- |" + " --- |" * (2 * len(names) - 1),
-    ]
+    lines = _table(f"The mechanics model's solve from the affine start (median of {runs}, the versions in turn); "
+                   "the energy (N mm) each version finds in brackets:", ["sheet", "strain", "ribbons"], VERSIONS)
     for name, outline, eps, width, boundary in cases:
         path = folder / f"{name.split(':')[0]}.npy"
         np.save(path, outline)
-        seconds: dict[str, list[float]] = {version: [] for version in names}
-        energies, ribbons = {}, 0
-        for _ in range(runs):
-            for version, key, extra in VERSIONS:
-                _, out = _run(sources[key], extra, "-c", _SOLVE, str(path), str(eps), str(width), str(boundary))
-                solved, energy, ribbons = out.split()
-                seconds[version].append(float(solved))
-                energies[version] = float(energy)
-        median = {version: statistics.median(values) for version, values in seconds.items()}
-        lines.append(f"| {name} | {eps:.2f} | {ribbons} | "
-                     + " | ".join(f"{median[v]:.3f} ({energies[v]:.4f})" for v in names) + " | "
-                     + " | ".join(f"{median[v] / median['now']:.0f}x" for v in names[1:]) + " |")
+        ribbons = []
+
+        def call(key: str, extra: dict[str, str]) -> tuple[float, str]:
+            _, out = _run(sources[key], extra, "-c", _SOLVE, str(path), str(eps), str(width), str(boundary))  # noqa: B023
+            solved, energy, count = out.split()
+            ribbons.append(count)  # noqa: B023 - called at once
+            return float(solved), f"{float(energy):.4f}"
+
+        median, found = _in_turn(VERSIONS, runs, call)
+        lines.append(_row([name, f"{eps:.2f}", ribbons[-1]], median, found, 3))
         print(lines[-1], file=sys.stderr)
     return lines
 
 
 def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
     versions = (VERSIONS[0], VERSIONS[2])  # the code before on one BLAS thread only: see the module's text
-    names = [name for name, _, _ in versions]
-    lines = [
-        f"The whole command `kiri-inverse TARGET --method tuned` (wall seconds, median of {runs}, the versions in "
-        "turn); the eps_re each version designs in brackets:",
-        "",
-        f"| target | {' | '.join(f'{name} (s)' for name in names)} | "
-        f"{' | '.join(f'speed-up over {name}' for name in names[1:])} |",
-        "| --- |" + " --- |" * (2 * len(names) - 1),
-    ]
+    lines = _table(f"The whole command `kiri-inverse TARGET --method tuned` (wall seconds, median of {runs}, the "
+                   "versions in turn); the eps_re each version designs in brackets:", ["target"], versions)
     for target in TARGETS:
-        seconds: dict[str, list[float]] = {version: [] for version in names}
-        designed = {}
-        for _ in range(runs):
-            for version, key, extra in versions:
-                report = folder / f"{target}-{key}.json"
-                wall, _ = _run(sources[key], extra, "-m", "kiri_inverse.cli", str(ROOT / "targets" / f"{target}.stl"),
-                               "--method", "tuned", "-o", str(folder / f"{target}-{key}.dxf"), "--report", str(report),
-                               "-q")
-                seconds[version].append(wall)
-                designed[version] = json.loads(report.read_text())["eps_re"]
-        median = {version: statistics.median(values) for version, values in seconds.items()}
-        lines.append(f"| {target} | " + " | ".join(f"{median[v]:.1f} ({designed[v]:.3f})" for v in names) + " | "
-                     + " | ".join(f"{median[v] / median['now']:.0f}x" for v in names[1:]) + " |")
+        def call(key: str, extra: dict[str, str]) -> tuple[float, str]:
+            report = folder / f"{target}-{key}.json"  # noqa: B023 - called at once
+            wall, _ = _run(sources[key], extra, "-m", "kiri_inverse.cli", str(ROOT / "targets" / f"{target}.stl"),  # noqa: B023
+                           "--method", "tuned", "-o", str(report.with_suffix(".dxf")), "--report", str(report), "-q")
+            return wall, f"{json.loads(report.read_text())['eps_re']:.3f}"
+
+        median, found = _in_turn(versions, runs, call)
+        lines.append(_row([target], median, found, 1))
         print(lines[-1], file=sys.stderr)
     return lines
 

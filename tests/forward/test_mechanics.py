@@ -423,8 +423,8 @@ def test_the_benchmark_against_the_code_before_solves_what_this_code_solves(monk
 
     script = load_script("benchmarks/before.py", monkeypatch)
     monkeypatch.setattr(script, "VERSIONS", script.VERSIONS[:1])
-    rows = [line.split(" | ") for line in script.solve_lines({"now": ROOT / "src"}, 1, tmp_path)
-            if line.startswith(("| circle", "| biconcave"))]
+    rows = [[cell.strip() for cell in line.strip("|").split("|")]
+            for line in script.solve_lines({"now": ROOT / "src"}, 1, tmp_path) if line.startswith(("| circle", "| biconcave"))]
     spec = paper_biconcave()
     for row, (outline, eps, width) in zip(rows, [(precursor_outline("circle:60"), 0.30, 1.5),
                                                      (biconcave(*spec), 1.0, 0.75)], strict=True):
