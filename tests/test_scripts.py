@@ -130,3 +130,16 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
             f"({solved[0][6][:-1]} and {solved[1][6][:-1]} times on the default threads), the tuned command "
             f"{tuned[0][3][:-1]} and {tuned[1][3][:-1]} times ({tuned[0][1].split()[0]} and "
             f"{tuned[1][1].split()[0]} s)") in speed
+
+
+def test_the_development_notes_word_on_the_fe_mesh_is_what_the_reference_says() -> None:
+    """docs/DEVELOPMENT.md's figures of how the droplet's fe shape moves at half the
+    element sizes (force, largest rise) are outputs/fe-reference.md's mesh rows'."""
+    reference = (ROOT / "outputs" / "fe-reference.md").read_text()
+    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    coarse, fine = (row for row in _rows(reference, "droplet") if len(row) == 10)
+    force, rise = (100 * abs(float(fine[i]) / float(coarse[i]) - 1) for i in (4, 5))
+    assert f"moves by {force:.1f} % in force ({coarse[4]} -> {fine[4]} N), {rise:.1f} % in the largest rise" in development
+    assert f"(4) Its figures move by about {force:.0f} % at half the element sizes (the droplet's force; its rise " \
+           f"{rise:.1f} %)" in development
+    assert f"not converged in the mesh to better than about {force:.0f} %" in development
