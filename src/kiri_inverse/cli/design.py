@@ -145,7 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "the best precursor found (the summary and the report say so)")
     parser.add_argument("--tune-model", choices=TUNE_MODELS, default=TUNE_MODELS[0],
                         help="with --method tuned: the forward model it is tuned under (default mechanics; fe: "
-                        "a finite-element simulation a solve, 40-100 s each, so hours: give --time-limit)")
+                        "a finite-element simulation a solve, minutes each, so hours: give --time-limit)")
     parser.add_argument("--model", choices=MODELS, default=None,
                         help="forward model of the check (default: for --method tuned the model it is tuned "
                         "under; affine otherwise)")

@@ -320,8 +320,8 @@ def design(
         the others. Not with ``check=False``.
     tune_model : {"mechanics", "fe"}
         For the ``tuned`` method: the forward model it is tuned under (``fe``: a
-        finite-element simulation per evaluation, 40-100 s each on the shipped targets,
-        so hours for the whole search; bound it with ``time_limit``). The check's model
+        finite-element simulation per evaluation, one to several minutes each on the
+        shipped targets, so hours for the whole search; bound it with ``time_limit``). The check's model
         defaults to it.
     time_limit : float, optional
         For the ``tuned`` method: seconds after which its search stops at the next solve

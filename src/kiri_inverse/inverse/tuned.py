@@ -29,7 +29,7 @@ distances (0.1-0.2 s on the shipped targets).
 
 Tuned under the fe model instead (``model="fe"``,
 :func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
-simulation of the sheet as cut (40-100 s on the shipped targets); a precursor whose
+simulation of the sheet as cut (one to several minutes on the shipped targets); a precursor whose
 simulation does not converge counts as no sheet.
 """
 
