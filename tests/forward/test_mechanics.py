@@ -416,7 +416,7 @@ def test_the_benchmarks_mechanics_table_has_a_row_a_case_and_fewer_ribbons_as_th
 def test_the_benchmark_against_the_code_before_solves_what_this_code_solves(monkeypatch, tmp_path):
     # A sanity check of benchmarks/before.py, not of the model: its fresh process, run on
     # this code alone, finds the circle's and the biconcave sheet's energies that solve
-    # finds here, with their ribbon counts; and the commit it compares with is in the history.
+    # finds here, with their ribbon counts; and the commit it compares with is in the checkout.
     import subprocess
 
     from ..conftest import ROOT, load_script
@@ -431,7 +431,8 @@ def test_the_benchmark_against_the_code_before_solves_what_this_code_solves(monk
         pattern = make_pattern(outline, width, width)
         energy = solve(pattern.boundary, pattern.stations, eps, Ribbons(PET, width, width)).energy
         assert int(row[2]) == len(pattern.stations) and row[3].endswith(f"({energy:.4f})")
-    assert subprocess.run(["git", "-C", str(ROOT), "cat-file", "-e", f"{script.BEFORE}^{{commit}}"]).returncode == 0
+    if (ROOT / ".git").exists():  # a checkout (not an unpacked archive) holds the commit the script takes out
+        assert subprocess.run(["git", "-C", str(ROOT), "cat-file", "-e", f"{script.BEFORE}^{{commit}}"]).returncode == 0
 
 
 def test_the_cap_tables_critical_strains_are_shipped_and_cap_one_is_the_model_as_it_is(monkeypatch):
