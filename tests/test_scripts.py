@@ -143,3 +143,27 @@ def test_the_development_notes_word_on_the_fe_mesh_is_what_the_reference_says() 
     assert f"(4) Its figures move by about {force:.0f} % at half the element sizes (the droplet's force; its rise " \
            f"{rise:.1f} %)" in development
     assert f"not converged in the mesh to better than about {force:.0f} %" in development
+
+
+def test_the_fe_droplets_two_shapes_are_mirror_images_as_the_docs_say() -> None:
+    """outputs/fe-mirror.md's runs are outputs/fe-steps.md's droplet runs in the default and
+    half the load steps (the same force, largest rise and distance apart: a sanity check),
+    and the README's and docs/DEVELOPMENT.md's figures of how far one is from the other's
+    mirror image are its."""
+    from kiri_inverse.forward import fe_sheet
+
+    mirror = (ROOT / "outputs" / "fe-mirror.md").read_text()
+    steps = {row[1]: row for row in _rows((ROOT / "outputs" / "fe-steps.md").read_text(), "droplet")}
+    rows = {row[1]: row for row in _rows(mirror, "droplet")}
+    default, half = rows[f"{fe_sheet.STEPS}"], rows[f"{fe_sheet.STEPS // 2}"]
+    for row in (default, half):
+        assert row[2:4] == steps[row[1]][2:4]  # force, largest rise
+    assert half[4] == steps[half[1]][6].split(" / ")[0] and default[4] == "0.00"
+    assert float(half[5]) < 0.1 * float(half[4])  # mirrored, one tenth as far: one shape and its mirror image
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    assert f"mirrored across the stretch axis, that shape is {half[5]} % from it" in readme
+    assert (f"the shape in {half[1]} steps is {half[5]} % of the length from the default run's, the ribbons' rises within "
+            f"{half[6]} mm") in development
+    assert f"the default shape is {default[5]} % from its own mirror image" in development
+    assert f"(its mirror image, to {half[5]} %)" in development
