@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -40,6 +39,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from run import in_turn  # benchmarks/
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The earlier version: the mechanics path without its BLAS threads, Newton's method and warm starts.
@@ -74,6 +74,7 @@ VERSIONS = (
     ("before, default BLAS threads", "before", {}),
     ("before, one BLAS thread", "before", {"OPENBLAS_NUM_THREADS": "1"}),
 )
+VERSIONS_BY_NAME = {name: (key, extra) for name, key, extra in VERSIONS}
 
 
 def _environment(source: Path, extra: dict[str, str]) -> dict[str, str]:
@@ -93,16 +94,11 @@ def _run(source: Path, extra: dict[str, str], *arguments: str) -> tuple[float, s
     return seconds, out.stdout
 
 
-def _in_turn(versions, runs: int, call) -> tuple[dict[str, float], dict[str, str]]:
-    """``call(key, extra)`` -> (seconds, what it found) for each of ``versions`` in turn,
-    ``runs`` times: each version's median seconds and what it found last."""
-    seconds: dict[str, list[float]] = {name: [] for name, _, _ in versions}
-    found = {}
-    for _ in range(runs):
-        for name, key, extra in versions:
-            spent, found[name] = call(key, extra)
-            seconds[name].append(spent)
-    return {name: statistics.median(values) for name, values in seconds.items()}, found
+def _timed(versions, runs: int, call) -> tuple[dict[str, float], dict[str, str]]:
+    """:func:`run.in_turn` over ``versions`` by name, ``call(name)`` giving (the seconds
+    to count, what it found): each version's median seconds and what it found last."""
+    median, last = in_turn(runs, [name for name, _, _ in versions], call, seconds_of=lambda result: result[0])
+    return median, {name: found for name, (_, found) in last.items()}
 
 
 def _table(caption: str, first: list[str], versions) -> list[str]:
@@ -134,13 +130,14 @@ def solve_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
         np.save(path, outline)
         ribbons = []
 
-        def call(key: str, extra: dict[str, str]) -> tuple[float, str]:
+        def call(version: str) -> tuple[float, str]:
+            key, extra = VERSIONS_BY_NAME[version]
             _, out = _run(sources[key], extra, "-c", _SOLVE, str(path), str(eps), str(width), str(boundary))  # noqa: B023
             solved, energy, count = out.split()
             ribbons.append(count)  # noqa: B023 - called at once
-            return float(solved), f"{float(energy):.4f}"
+            return float(solved), f"{float(energy):.4f}"  # the solve's own seconds, in its process
 
-        median, found = _in_turn(VERSIONS, runs, call)
+        median, found = _timed(VERSIONS, runs, call)
         lines.append(_row([name, f"{eps:.2f}", ribbons[-1]], median, found, 3))
         print(lines[-1], file=sys.stderr)
     return lines
@@ -151,13 +148,14 @@ def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
     lines = _table(f"The whole command `kiri-inverse TARGET --method tuned` (wall seconds, median of {runs}, the "
                    "versions in turn); the eps_re each version designs in brackets:", ["target"], versions)
     for target in TARGETS:
-        def call(key: str, extra: dict[str, str]) -> tuple[float, str]:
+        def call(version: str) -> tuple[float, str]:
+            key, extra = VERSIONS_BY_NAME[version]
             report = folder / f"{target}-{key}.json"  # noqa: B023 - called at once
             wall, _ = _run(sources[key], extra, "-m", "kiri_inverse.cli", str(ROOT / "targets" / f"{target}.stl"),  # noqa: B023
                            "--method", "tuned", "-o", str(report.with_suffix(".dxf")), "--report", str(report), "-q")
             return wall, f"{json.loads(report.read_text())['eps_re']:.3f}"
 
-        median, found = _in_turn(versions, runs, call)
+        median, found = _timed(versions, runs, call)
         lines.append(_row([target], median, found, 1))
         print(lines[-1], file=sys.stderr)
     return lines

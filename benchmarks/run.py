@@ -251,16 +251,18 @@ def main() -> None:
     args.out.write_text(text)
 
 
-def in_turn(runs: int, kinds, call):  # noqa: ANN001, ANN201 - ({kind: median seconds}, {kind: last result})
+def in_turn(runs: int, kinds, call, seconds_of=None):  # noqa: ANN001, ANN201 - ({kind: median seconds}, {kind: last result})
     """``call(kind)`` for each of ``kinds`` in turn, ``runs`` times (so that all see the
-    machine alike): each kind's median seconds and its last result."""
+    machine alike): each kind's median seconds (the call's own, or ``seconds_of(result)``
+    where the result says what to time) and its last result."""
     seconds: dict[str, list[float]] = {kind: [] for kind in kinds}
     last = {}
     for _ in range(runs):
         for kind in kinds:
             begin = time.perf_counter()
             last[kind] = call(kind)
-            seconds[kind].append(time.perf_counter() - begin)
+            spent = time.perf_counter() - begin
+            seconds[kind].append(spent if seconds_of is None else seconds_of(last[kind]))
     return {kind: statistics.median(values) for kind, values in seconds.items()}, last
 
 

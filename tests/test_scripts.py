@@ -27,6 +27,12 @@ def test_the_fe_reference_keeps_each_row_and_does_not_run_it_again(monkeypatch, 
     assert script.run(first) == ["row of vase", 2.0] and len(calls) == 3  # nothing kept: run each time
 
 
+def _words(path: str) -> str:
+    """The text of the file at ``path`` (from the repository's root), its lines joined: its
+    words one space apart, as a sentence reads across the source's line breaks."""
+    return " ".join((ROOT / path).read_text().split())
+
+
 def _rows(text: str, first: str) -> list[list[str]]:
     """The Markdown table rows of ``text`` whose first cell is ``first``, as cells."""
     return [[cell.strip() for cell in line.strip("|").split("|")] for line in text.splitlines()
@@ -63,7 +69,7 @@ def test_the_readmes_word_on_the_fe_droplets_load_steps_is_what_their_table_says
     assert len(reached) == 4 and all(row[7].endswith(", stable") for row in reached)
     (half,) = [row for row in _rows(steps, "droplet") if row[1] == f"{fe_sheet.STEPS // 2}"]
     apart = float(half[6].split(" / ")[0])
-    readme = " ".join((ROOT / "README.md").read_text().split())
+    readme = _words("README.md")
     assert f"settled at eps_re, is {apart:.2f} % of its length from the stable shape it comes to in half" in readme
 
 
@@ -88,10 +94,12 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
     tuned under the mechanics model, nearer; the search under the fe model, its
     evaluations and where it ended) are outputs/fe-tuned.md's."""
     tuned = (ROOT / "outputs" / "fe-tuned.md").read_text()
-    docs = " ".join((ROOT / "docs" / "FORWARD.md").read_text().split())
-    (droplet,), (vase,) = _rows(tuned, "droplet"), _rows(tuned, "vase")
-    rms = {name: [cell.split()[0] for cell in row[1:]] for name, row in (("droplet", droplet), ("vase", vase))}
-    evaluations = {name: row[3].split("); ")[1].split()[0] for name, row in (("droplet", droplet), ("vase", vase))}
+    docs = _words("docs/FORWARD.md")
+    rows = {}
+    for name in ("droplet", "vase"):
+        (rows[name],) = _rows(tuned, name)
+    rms = {name: [cell.split()[0] for cell in row[1:]] for name, row in rows.items()}
+    evaluations = {name: row[3].split("); ")[1].split()[0] for name, row in rows.items()}
     limit = tuned.split("past ")[1].split(" s:")[0]
     assert all(float(eq4) > float(mechanics) for eq4, mechanics, _ in rms.values())  # as the docs say: nearer
     assert (f"the droplet {rms['droplet'][1]} against {rms['droplet'][0]} %, the vase {rms['vase'][1]} against "
@@ -109,8 +117,8 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     import re
 
     bench = (ROOT / "outputs" / "benchmark.md").read_text()
-    speed = " ".join((ROOT / "docs" / "BENCHMARK.md").read_text().split())
-    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    speed = _words("docs/BENCHMARK.md")
+    development = _words("docs/DEVELOPMENT.md")
     fixed, floor, times = re.search(r"the files\) (\S+) s, .*: (\S+) s\. End to end is (\S+) times that", bench).groups()
     goal = re.search(r"20 times as fast as the heat build would be (\S+) s end to end", bench).group(1)
     assert (f"({goal} s, against fixed costs of {fixed} s and a floor of {floor} s in the last run, where the "
@@ -121,7 +129,7 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     assert f"{min(circle)} to {max(circle)} times faster cold on the circle" in development
     assert f"and {biconcave[11].split('x')[0]} times on the biconcave sheet" in development
     checked, static = (float(_rows(bench, name)[0][1]) for name in ("fe", "fe, static path only (`stability=False`)"))
-    reference = " ".join((ROOT / "docs" / "REFERENCE.md").read_text().split())
+    reference = _words("docs/REFERENCE.md")
     assert f"the shipped vase's Eq. 4 design {checked / 60:.1f} min, its static path alone {static:.0f} s" in reference
     before = (ROOT / "outputs" / "benchmark-before.md").read_text()
     solved = [_rows(before, "circle:60")[0], _rows(before, "biconcave:40x48.33:21.04")[0]]
@@ -136,7 +144,7 @@ def test_the_development_notes_word_on_the_fe_mesh_is_what_the_reference_says() 
     """docs/DEVELOPMENT.md's figures of how the droplet's fe shape moves at half the
     element sizes (force, largest rise) are outputs/fe-reference.md's mesh rows'."""
     reference = (ROOT / "outputs" / "fe-reference.md").read_text()
-    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    development = _words("docs/DEVELOPMENT.md")
     coarse, fine = (row for row in _rows(reference, "droplet") if len(row) == 10)
     force, rise = (100 * abs(float(fine[i]) / float(coarse[i]) - 1) for i in (4, 5))
     assert f"moves by {force:.1f} % in force ({coarse[4]} -> {fine[4]} N), {rise:.1f} % in the largest rise" in development
@@ -160,8 +168,8 @@ def test_the_fe_droplets_two_shapes_are_mirror_images_as_the_docs_say() -> None:
         assert row[2:4] == steps[row[1]][2:4]  # force, largest rise
     assert half[4] == steps[half[1]][6].split(" / ")[0] and default[4] == "0.00"
     assert float(half[5]) < 0.1 * float(half[4])  # mirrored, one tenth as far: one shape and its mirror image
-    readme = " ".join((ROOT / "README.md").read_text().split())
-    development = " ".join((ROOT / "docs" / "DEVELOPMENT.md").read_text().split())
+    readme = _words("README.md")
+    development = _words("docs/DEVELOPMENT.md")
     assert f"mirrored across the stretch axis, that shape is {half[5]} % from it" in readme
     assert (f"the shape in {half[1]} steps is {half[5]} % of the length from the default run's, the ribbons' rises within "
             f"{half[6]} mm") in development

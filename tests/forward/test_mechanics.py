@@ -421,6 +421,7 @@ def test_the_benchmark_against_the_code_before_solves_what_this_code_solves(monk
 
     from ..conftest import ROOT, load_script
 
+    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))  # before.py imports run.py's in_turn
     script = load_script("benchmarks/before.py", monkeypatch)
     monkeypatch.setattr(script, "VERSIONS", script.VERSIONS[:1])
     rows = [[cell.strip() for cell in line.strip("|").split("|")]
