@@ -319,3 +319,52 @@ def test_a_stopped_program_ends_without_the_interpreters_finalization(name, code
     assert run.returncode == code, run.stderr
     assert ("finalized" in run.stdout) == (name is None)
     assert run.stderr.count("no output was left half-written") == (name is not None)
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is ``pid`` (from /proc)."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:  # ended meanwhile
+            continue
+        if int(fields[1]) == pid:
+            found.append(int(stat.parent.name))
+    return found
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the processes from /proc")
+@pytest.mark.parametrize("number, code, says, group", [(signal.SIGTERM, 143, "terminated", False),
+                                                       (signal.SIGINT, 130, "interrupted", True)])
+def test_a_signal_during_the_tuned_search_stops_its_child_process_too(number, code, says, group, folder):
+    """The tuned design's second search runs in a child process. SIGTERM to the command
+    alone, or Ctrl-C to its whole process group, stops the command as anywhere else (one
+    line, no traceback, no file) and leaves no child behind."""
+    from kiri_inverse.core.forked import available
+
+    if not available():
+        pytest.skip("no second CPU to fork onto")
+    run = subprocess.Popen([*COMMAND, "in.stl", "--method", "tuned", "-o", "t.dxf"], cwd=folder, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True, preexec_fn=_defaults,  # noqa: PLW1509
+                           start_new_session=group)
+    children, deadline = [], time.monotonic() + 120
+    while not children and run.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+        children = _children(run.pid)
+    assert children, "the search made no child process"
+    time.sleep(0.5)  # into the searches
+    if group:
+        os.killpg(run.pid, number)
+    else:
+        run.send_signal(number)
+    _, err = run.communicate(timeout=60)
+    assert run.returncode == code and err.count("\n") == 1 and says in err and "Traceback" not in err, err
+    for _ in range(40):
+        left = [pid for pid in children if Path(f"/proc/{pid}").exists()]
+        if not left:
+            break
+        time.sleep(0.05)
+    assert not left
+    assert not (folder / "t.dxf").exists() and not list(folder.glob(".*.part"))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -146,3 +148,76 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_
     fe = tuned_distance(chosen, surface, points, target.length, ribbons, min_cut, model="fe")
     assert tuned.start_distance == pytest.approx(fe, rel=1e-9)
     assert abs(fe - chosen.distance) > 1e-3
+
+
+def _droplet_tuning(monkeypatch, leans, **options):  # noqa: ANN001, ANN202 - (target, stations, run)
+    import kiri_inverse as ki
+    import kiri_inverse.inverse.tuned as tuned
+    from kiri_inverse.inverse.isometric import measure_stations
+
+    from ..conftest import ROOT
+
+    monkeypatch.setattr(tuned, "TUNE_LEANS", leans)
+    target = ki.design(ROOT / "targets" / "droplet.stl", check=False).target
+    stations = measure_stations(target)
+    return lambda parallel: tuned.map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=21, stations=stations,
+                                            parallel=parallel, **options)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("leans", [(1.0, -1.0), (1.0, -1.0, 0.5)])
+def test_the_searches_after_the_first_made_in_child_processes_end_where_they_end_made_in_turn(leans, monkeypatch):
+    """Each search after the first runs in a child process of its own, alongside the first,
+    without its budget (the solves the searches before it leave): Nelder-Mead's calls do
+    not depend on it, only where they stop, so each is cut where its budget would have
+    stopped it. The tuning comes out as made one search after the other: the same
+    searches' ends, the same evaluations, told in full. (A budget cut one call late, or
+    one early, moves a search's end or the count; children each given an even share
+    instead move both.)"""
+    import kiri_inverse.core.forked as forked
+    import kiri_inverse.inverse.tuned as tuned
+
+    if not forked.available():
+        pytest.skip("no second CPU to fork onto")
+    started = []
+
+    class Counted(forked.Forked):
+        def __init__(self, work) -> None:  # noqa: ANN001
+            started.append(work)
+            super().__init__(work)
+
+    monkeypatch.setattr(tuned, "Forked", Counted)
+    run = _droplet_tuning(monkeypatch, leans)
+    in_turn = run(False)
+    assert not started
+    told = []
+    alongside = _droplet_tuning(monkeypatch, leans, progress=lambda done, most: told.append((done, most)))(True)
+    assert len(started) == len(leans) - 1
+    assert alongside.evaluations == in_turn.evaluations
+    assert [end for end, _ in alongside.searches] == pytest.approx([end for end, _ in in_turn.searches], rel=1e-12)
+    for (_, here), (_, there) in zip(alongside.searches, in_turn.searches, strict=True):
+        np.testing.assert_allclose(here, there, atol=1e-12)
+    np.testing.assert_allclose(alongside.weights, in_turn.weights, atol=1e-12)
+    assert told[-1] == (in_turn.evaluations, 21) and told == sorted(told)
+
+
+@pytest.mark.slow
+def test_a_child_that_ends_without_its_answer_leaves_its_search_to_this_process(monkeypatch):
+    """A child process that dies (here at once) is no lost search: this process makes it."""
+    import kiri_inverse.core.forked as forked
+    import kiri_inverse.inverse.tuned as tuned
+
+    if not forked.available():
+        pytest.skip("no second CPU to fork onto")
+
+    class Dying(forked.Forked):
+        def __init__(self, work) -> None:  # noqa: ANN001, ARG002
+            super().__init__(lambda pipe: os._exit(3))  # noqa: ARG005
+
+    run = _droplet_tuning(monkeypatch, (1.0, -1.0))
+    in_turn = run(False)
+    monkeypatch.setattr(tuned, "Forked", Dying)
+    alone = run(True)
+    assert alone.evaluations == in_turn.evaluations
+    np.testing.assert_allclose(alone.weights, in_turn.weights, atol=1e-12)
+    assert [end for end, _ in alone.searches] == pytest.approx([end for end, _ in in_turn.searches], rel=1e-12)

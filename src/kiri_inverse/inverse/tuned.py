@@ -38,10 +38,12 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from ..core.forked import Forked, available
 from ..core.geometry import sample_surface
 from ..defaults import (
     SOLVERS,
@@ -109,6 +111,10 @@ class Tuned(Precursor):
 
 class _OutOfTime(Exception):
     """The tuning's time limit, reached between two solves."""
+
+
+class _Spent(Exception):
+    """A search in a child process has made the calls its budget allows."""
 
 
 def _hats(x: Array, bumps: int) -> Array:
@@ -184,6 +190,7 @@ def map_tuned(
     model: str = TUNE_MODELS[0],
     start: Array | None = None,
     solver: str = SOLVERS[0],
+    parallel: bool = True,
 ) -> Tuned:
     """The isometric precursor of ``target`` with its ribbons' lengths tuned so that the
     ``model``'s shape comes nearest the target (see the module's text): ``mechanics``, or
@@ -255,12 +262,43 @@ def map_tuned(
                                                  segments, model)
             except InfeasibleError:  # no sheet there (an outline crossing itself, no convergence)
                 solved[key] = np.inf
-            if progress is not None:
-                progress(len(solved), evaluations)
-        for nearest in (best, reached):
-            if not nearest or solved[key] < nearest[0][0]:
-                nearest[:] = [(solved[key], np.array(a, dtype=float))]
+            tell[0]()
+        note(solved[key], a)
         return solved[key]
+
+    def note(value: float, a: Array) -> None:
+        for nearest in (best, reached):
+            if not nearest or value < nearest[0][0]:
+                nearest[:] = [(value, np.array(a, dtype=float))]
+
+    children: dict[int, Forked] = {}  # the searches after the first, each in a child process
+    answers: dict[int, tuple[list[tuple[Array, float]], bool]] = {}  # each child's calls, and whether time ran out
+    counts: dict[int, int] = {}  # how many precursors each child has solved so far
+
+    def hear(n: int, timeout: float = 0.0) -> None:
+        for message in children[n].receive(timeout):
+            if message[0] == "solved":
+                counts[n] = message[1]
+            else:
+                answers[n] = message[1:]
+
+    shown = [0]  # the count ``progress`` was last told
+
+    def told() -> None:
+        """In this process: the children heard, ``progress`` told of the solves made, once
+        more than it was told before. A child may solve past the budget it learns later:
+        its solves are counted up to the most that the searches can make together (each
+        search's first call is the start, solved already)."""
+        for n in children:
+            hear(n)
+        total = len(solved) + sum(counts.values())
+        if counts:
+            total = max(len(solved), min(total, evaluations - 1))
+        if progress is not None and total > shown[0]:
+            shown[0] = total
+            progress(total, evaluations)
+
+    tell = [told]
 
     for start in starts:  # the first the model can be solved for
         start_distance = distance(start)
@@ -271,20 +309,79 @@ def map_tuned(
                  f"any of the {len(starts)} precursors the search could start from (those {origin})")
         raise InfeasibleError(f"the {model} model cannot be solved for {which}, so it cannot be tuned")
     deadline = None if time_limit is None else time.monotonic() + time_limit
-    stopped_early = False
-    searches = []
-    for n, sign in enumerate(TUNE_LEANS):  # each search from the start, its simplex leaning one way
-        simplex = np.vstack([start, start + sign * TUNE_STEP * np.eye(bumps)])
-        share = round((n + 1) * evaluations / len(TUNE_LEANS)) - len(solved)
+
+    def search(n: int, budget: int, function: Callable[[Array], float] = distance) -> bool:
+        """Search ``n`` from the start, its simplex leaning ``TUNE_LEANS[n]``, with at most
+        ``budget`` calls of ``function``; whether the time ran out."""
+        simplex = np.vstack([start, start + TUNE_LEANS[n] * TUNE_STEP * np.eye(bumps)])
         reached.clear()
         try:
-            minimize(distance, start, method="Nelder-Mead",
-                     options={"maxfev": max(share, 1), "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
+            minimize(function, start, method="Nelder-Mead",
+                     options={"maxfev": budget, "initial_simplex": simplex, "xatol": 1e-3, "fatol": 1e-6})
         except _OutOfTime:
-            stopped_early = True
-        searches.append(reached[0])
-        if stopped_early:
-            break
+            return True
+        return False
+
+    def in_child(n: int) -> Forked:
+        """Search ``n`` in a child process, from this one's state (the start solved), its
+        budget not yet known: it makes Nelder-Mead's calls in order until it hears its
+        budget and has made that many (the calls do not depend on the budget, only where
+        they stop), telling this process of its solves, then sends its calls."""
+
+        def work(pipe: Any) -> None:
+            own, budget, calls = len(solved), [], []
+            tell[0] = lambda: pipe.send(("solved", len(solved) - own))
+
+            def call(a: Array) -> float:
+                while not budget and pipe.poll():
+                    budget.append(pipe.recv())
+                if budget and len(calls) >= budget[0]:
+                    raise _Spent
+                calls.append((np.array(a, dtype=float), distance(a)))
+                return calls[-1][1]
+
+            try:
+                out_of_time = search(n, evaluations, call)
+            except _Spent:
+                out_of_time = False
+            pipe.send(("done", calls, out_of_time))
+
+        return Forked(work)
+
+    def replayed(n: int, budget: int) -> bool | None:
+        """Search ``n`` as its child made it, cut at ``budget`` calls, taken into this
+        process's state as if made here (a precursor solved here keeps its distance);
+        whether the time ran out; None where the child ended without its answer."""
+        children[n].send(budget)
+        while n not in answers and children[n].alive:
+            hear(n, 0.1)
+            told()
+        hear(n)
+        if n not in answers:
+            return None
+        calls, out_of_time = answers[n]
+        reached.clear()
+        for a, value in calls[:budget]:
+            note(solved.setdefault(a.tobytes(), value), a)
+        counts.pop(n, None)
+        told()
+        return out_of_time and len(calls) < budget
+
+    if parallel and model == TUNE_MODELS[0] and available():
+        children.update((n, in_child(n)) for n in range(1, len(TUNE_LEANS)))
+    stopped_early = False
+    searches = []
+    try:
+        for n in range(len(TUNE_LEANS)):  # each search from the start, its simplex leaning its way
+            budget = max(round((n + 1) * evaluations / len(TUNE_LEANS)) - len(solved), 1)
+            out_of_time = replayed(n, budget) if n in children else None
+            stopped_early = search(n, budget) if out_of_time is None else out_of_time
+            searches.append(reached[0])
+            if stopped_early:
+                break
+    finally:
+        for child in children.values():
+            child.close()
     nearest, where = best[0]
     found = precursor(where)
     return Tuned(
