@@ -2,7 +2,7 @@
 and the mechanics model's solve.
 
     python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--mechanics-runs 3]
-                             [--tuned-runs 1] [--fe-runs 2] [--out outputs/benchmark.md]
+                             [--tuned-runs 2] [--fe-runs 2] [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -29,7 +29,9 @@ start and from the solution at the strain 0.01 lower, by Newton's method and by 
 in turn; then two strain paths (``force_curve``) by either.
 
 Then the tuned design's search on the shipped vase and droplet, its mechanics solves by
-Newton's method and by SLSQP (as before Newton's method), in turn ``--tuned-runs`` times.
+Newton's method and by SLSQP (as before Newton's method), and by Newton's method with its
+searches one after the other in one process (``parallel=False``; else those after the
+first run in child processes alongside it), in turn ``--tuned-runs`` times.
 
 Last, the check of a shipped design under the fe model beside the mechanics model: the
 shipped vase's Eq. 4 design at its eps_re, the fe model's prediction
@@ -130,9 +132,9 @@ def main() -> None:
     parser.add_argument("--no-naive", action="store_true", help="skip the heat-method baseline")
     parser.add_argument("--mechanics-runs", type=int, default=3,
                         help="times each mechanics solve is run (median; 0 skips them; default 3)")
-    parser.add_argument("--tuned-runs", type=int, default=1,
-                        help="times the tuning of the vase and the droplet is run by each solver in turn (0 skips; "
-                             "default 1)")
+    parser.add_argument("--tuned-runs", type=int, default=2,
+                        help="times the tuning of the vase and the droplet is run each way in turn (0 skips; "
+                             "default 2)")
     parser.add_argument("--fe-runs", type=int, default=2,
                         help="times the fe and the mechanics checks of the vase are run in turn (0 skips; default 2)")
     parser.add_argument("--naive-runs", type=int, default=3,
@@ -341,23 +343,28 @@ def tuned_lines(runs: int) -> list[str]:
 
     lines = [
         f"The tuned design's search ({len(TUNE_LEANS)} Nelder-Mead searches sharing {TUNE_EVALUATIONS} evaluations, the "
-        f"stations measured once), its mechanics solves by "
-        f"Newton's method (from the nearest precursor's solution) and by SLSQP (from the affine start), in turn "
+        f"stations measured once, the searches after the first in child processes alongside it), its mechanics solves "
+        f"by Newton's method (from the nearest precursor's solution) and by SLSQP (from the affine start), and by "
+        f"Newton's method with the searches one after the other in this process (`parallel=False`), in turn "
         f"{runs} times:",
         "",
-        "| target | Newton (s) | SLSQP (s) | speed-up | tuned distance, Newton / SLSQP |",
-        "| --- | --- | --- | --- | --- |",
+        "| target | Newton (s) | SLSQP (s) | speed-up | Newton, searches in turn (s) | searches alongside over in turn | "
+        "tuned distance, Newton / SLSQP / in turn |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name in ("vase", "droplet"):
         made = design(ROOT / "targets" / f"{name}.stl", check=False)
         stations = measure_stations(made.target)
         widths = inspect.signature(design).parameters
         ribbons = Ribbons(made.material, widths["ribbon_width"].default, widths["boundary_width"].default)
-        seconds, found = in_turn(runs, SOLVERS, lambda solver: map_tuned(  # noqa: B023 - called at once
-            made.target, ribbons, Rules().min_cut, stations=stations, solver=solver))  # noqa: B023
-        newton, slsqp = seconds["newton"], seconds["slsqp"]
-        lines.append(f"| {name} | {newton:.2f} | {slsqp:.2f} | {slsqp / newton:.1f}x | "
-                     f"{100 * found['newton'].distance:.4f} % / {100 * found['slsqp'].distance:.4f} % |")
+        kinds = [*SOLVERS, "in turn"]
+        seconds, found = in_turn(runs, kinds, lambda kind: map_tuned(  # noqa: B023 - called at once
+            made.target, ribbons, Rules().min_cut, stations=stations, solver=SOLVERS[0] if kind == "in turn" else kind,  # noqa: B023
+            parallel=kind != "in turn"))
+        newton, slsqp, alone = (seconds[kind] for kind in kinds)
+        lines.append(f"| {name} | {newton:.2f} | {slsqp:.2f} | {slsqp / newton:.1f}x | {alone:.2f} | "
+                     f"{alone / newton:.2f}x | " + " / ".join(f"{100 * found[kind].distance:.4f} %" for kind in kinds)
+                     + " |")
         print(lines[-1], file=sys.stderr)
     return lines
 

@@ -112,8 +112,9 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
 def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     """docs/BENCHMARK.md's figures of the floor at 10^6 faces and docs/DEVELOPMENT.md's
     speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's;
-    docs/REFERENCE.md's time of the fe check and docs/BENCHMARK.md's speed-ups over the
-    earlier version are outputs/benchmark.md's and outputs/benchmark-before.md's."""
+    docs/REFERENCE.md's time of the fe check and of the tuned command and docs/BENCHMARK.md's
+    speed-ups over the earlier version are outputs/benchmark.md's and
+    outputs/benchmark-before.md's."""
     import re
 
     bench = (ROOT / "outputs" / "benchmark.md").read_text()
@@ -137,7 +138,9 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     assert (f"the solves {solved[0][7][:-1]} and {solved[1][7][:-1]} times as fast as before on one thread "
             f"({solved[0][6][:-1]} and {solved[1][6][:-1]} times on the default threads), the tuned command "
             f"{tuned[0][3][:-1]} and {tuned[1][3][:-1]} times ({tuned[0][1].split()[0]} and "
-            f"{tuned[1][1].split()[0]} s)") in speed
+            f"{tuned[1][1].split()[0]} s;") in speed
+    assert (f"(the whole command {tuned[0][1].split()[0]} and {tuned[1][1].split()[0]} s on the shipped vase and "
+            "droplet, its two searches on two CPUs;") in reference
 
 
 def test_the_development_notes_word_on_the_fe_mesh_is_what_the_reference_says() -> None:

@@ -25,7 +25,13 @@ before (by Newton's method, about 7 iterations; where it does not converge, by S
 with at most ``TUNE_ITERATIONS`` iterations: some tuned sheets never meet SLSQP's
 ``ftol`` yet are converged, their distance the same to 4 digits after 150, 300 and 1000
 iterations, measured on the droplet). Each evaluation is one solve of the model and the
-distances (0.1-0.2 s on the shipped targets).
+distances (50-70 ms on the shipped targets). Where the machine has a second CPU, the
+searches after the first run alongside it, each in a forked child process
+(:mod:`kiri_inverse.core.forked`), and come out as they would one after the other: a
+search's budget is the solves the searches before it leave, which its child does not
+know when it starts, but Nelder-Mead's calls do not depend on the budget, only where they
+stop, so the child makes them until it hears its budget and this process takes in the
+first ``budget`` of them.
 
 Tuned under the fe model instead (``model="fe"``,
 :func:`kiri_inverse.forward.fe_sheet.simulate` at its default mesh), each evaluation is a
@@ -211,7 +217,10 @@ def map_tuned(
     (the tuning as it was before Newton's method, for comparisons). With
     ``time_limit`` (seconds, counted once the start is solved) the search stops at the
     first solve past it and keeps the best precursor found (``stopped_early``);
-    ``progress(done, most)`` is told of each solve.
+    ``progress(done, most)`` is told of each solve. With ``parallel`` (and a second CPU,
+    under the mechanics model) the searches after the first run alongside it in child
+    processes, with the same outcome; ``parallel=False`` makes them one after the other
+    in this process.
 
     Raises
     ------
