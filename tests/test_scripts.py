@@ -111,7 +111,8 @@ def test_the_forward_docs_word_on_the_fe_tuned_designs_is_what_their_table_says(
 
 def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     """docs/BENCHMARK.md's figures of the floor at 10^6 faces and docs/DEVELOPMENT.md's
-    speed-ups of Newton's method over SLSQP on cold solves are outputs/benchmark.md's;
+    speed-ups of Newton's method over SLSQP on cold solves, and both's of the tuned
+    searches alongside against one after the other, are outputs/benchmark.md's;
     docs/REFERENCE.md's time of the fe check and of the tuned command and docs/BENCHMARK.md's
     speed-ups over the earlier version are outputs/benchmark.md's and
     outputs/benchmark-before.md's."""
@@ -129,6 +130,11 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     (biconcave,) = [row for row in solves if row[0] != "circle:60"]
     assert f"{min(circle)} to {max(circle)} times faster cold on the circle" in development
     assert f"and {biconcave[11].split('x')[0]} times on the biconcave sheet" in development
+    vase, droplet = (next(row for row in _rows(bench, name) if len(row) == 7) for name in ("vase", "droplet"))
+    assert (f"vase's search {vase[1]} s against {vase[4]} s one after the other, {vase[5][:-1]} times as fast, the "
+            f"droplet's {droplet[1]} s against {droplet[4]} s, {droplet[5][:-1]} times;") in speed
+    assert (f"The search alongside is {vase[5][:-1]} times as fast as one after the other on the vase and "
+            f"{droplet[5][:-1]} times on the droplet") in development
     checked, static = (float(_rows(bench, name)[0][1]) for name in ("fe", "fe, static path only (`stability=False`)"))
     reference = _words("docs/REFERENCE.md")
     assert f"the shipped vase's Eq. 4 design {checked / 60:.1f} min, its static path alone {static:.0f} s" in reference
