@@ -202,8 +202,10 @@ def test_the_searches_after_the_first_made_in_child_processes_end_where_they_end
 
 
 @pytest.mark.slow
-def test_a_child_that_ends_without_its_answer_leaves_its_search_to_this_process(monkeypatch):
-    """A child process that dies (here at once) is no lost search: this process makes it."""
+@pytest.mark.parametrize("fails", ["dies", "cannot fork"])
+def test_a_child_that_ends_without_its_answer_leaves_its_search_to_this_process(fails, monkeypatch):
+    """A child process that dies (here at once), or one that cannot be made, is no lost
+    search: this process makes it."""
     import kiri_inverse.core.forked as forked
     import kiri_inverse.inverse.tuned as tuned
 
@@ -212,6 +214,8 @@ def test_a_child_that_ends_without_its_answer_leaves_its_search_to_this_process(
 
     class Dying(forked.Forked):
         def __init__(self, work) -> None:  # noqa: ANN001, ARG002
+            if fails == "cannot fork":
+                raise BlockingIOError(11, "Resource temporarily unavailable")
             super().__init__(lambda pipe: os._exit(3))  # noqa: ARG005
 
     run = _droplet_tuning(monkeypatch, (1.0, -1.0))

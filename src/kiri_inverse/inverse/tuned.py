@@ -376,11 +376,14 @@ def map_tuned(
         told()
         return out_of_time and len(calls) < budget
 
-    if parallel and model == TUNE_MODELS[0] and available():
-        children.update((n, in_child(n)) for n in range(1, len(TUNE_LEANS)))
     stopped_early = False
     searches = []
     try:
+        for n in range(1, len(TUNE_LEANS)) if parallel and model == TUNE_MODELS[0] and available() else ():
+            try:
+                children[n] = in_child(n)
+            except OSError:  # no process to be had (memory, a process limit): the searches left are made here
+                break
         for n in range(len(TUNE_LEANS)):  # each search from the start, its simplex leaning its way
             budget = max(round((n + 1) * evaluations / len(TUNE_LEANS)) - len(solved), 1)
             out_of_time = replayed(n, budget) if n in children else None
