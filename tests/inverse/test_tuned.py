@@ -150,7 +150,7 @@ def test_tuned_under_the_fe_model_measures_the_fe_shape_from_the_first_start_it_
     assert abs(fe - chosen.distance) > 1e-3
 
 
-def _droplet_tuning(monkeypatch, leans, **options):  # noqa: ANN001, ANN202 - (target, stations, run)
+def _droplet_tuning(monkeypatch, leans):  # noqa: ANN001, ANN202 - run(parallel, **options) -> Tuned
     import kiri_inverse as ki
     import kiri_inverse.inverse.tuned as tuned
     from kiri_inverse.inverse.isometric import measure_stations
@@ -160,8 +160,8 @@ def _droplet_tuning(monkeypatch, leans, **options):  # noqa: ANN001, ANN202 - (t
     monkeypatch.setattr(tuned, "TUNE_LEANS", leans)
     target = ki.design(ROOT / "targets" / "droplet.stl", check=False).target
     stations = measure_stations(target)
-    return lambda parallel: tuned.map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=21, stations=stations,
-                                            parallel=parallel, **options)
+    return lambda parallel, **options: tuned.map_tuned(target, Ribbons(PET, 1.5, 1.5), evaluations=21,
+                                                       stations=stations, parallel=parallel, **options)
 
 
 @pytest.mark.slow
@@ -191,7 +191,7 @@ def test_the_searches_after_the_first_made_in_child_processes_end_where_they_end
     in_turn = run(False)
     assert not started
     told = []
-    alongside = _droplet_tuning(monkeypatch, leans, progress=lambda done, most: told.append((done, most)))(True)
+    alongside = run(True, progress=lambda done, most: told.append((done, most)))
     assert len(started) == len(leans) - 1
     assert alongside.evaluations == in_turn.evaluations
     assert [end for end, _ in alongside.searches] == pytest.approx([end for end, _ in in_turn.searches], rel=1e-12)

@@ -77,7 +77,7 @@ class Forked:
 
     def close(self) -> None:
         """Kill the child, if it still runs, and wait for it to end."""
-        if self.process.is_alive():
+        if self.alive:
             self.process.kill()
         self.process.join()
         self.pipe.close()

@@ -123,6 +123,11 @@ class _Spent(Exception):
     """A search in a child process has made the calls its budget allows."""
 
 
+def _key(a: Array) -> bytes:
+    """The key a point of the search is solved under (each is solved once)."""
+    return np.asarray(a, dtype=float).tobytes()
+
+
 def _hats(x: Array, bumps: int) -> Array:
     """Hat functions ``(bumps, n)`` centred at ``bumps`` points evenly over ``x``'s range,
     each falling to 0 at its neighbours' centres (together they sum to 1)."""
@@ -255,7 +260,7 @@ def map_tuned(
     deadline = None  # set once the start is found
 
     def distance(a: Array) -> float:
-        key = np.asarray(a, dtype=float).tobytes()
+        key = _key(a)
         if key not in solved:
             if deadline is not None and time.monotonic() > deadline:
                 raise _OutOfTime
@@ -371,7 +376,7 @@ def map_tuned(
         calls, out_of_time = answers[n]
         reached.clear()
         for a, value in calls[:budget]:
-            note(solved.setdefault(a.tobytes(), value), a)
+            note(solved.setdefault(_key(a), value), a)
         counts.pop(n, None)
         told()
         return out_of_time and len(calls) < budget
