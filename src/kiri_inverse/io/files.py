@@ -100,9 +100,8 @@ def check_output_paths(
         if not os.access(folder, os.W_OK):
             raise OutputError(f"the folder {folder} is not writable", parameter=parameter)
         try:  # what the write will do: make its temporary file there (a read-only or special file system)
-            handle, trial = tempfile.mkstemp(prefix=".kiri-inverse.", suffix=".part", dir=folder)
-            os.close(handle)
-            os.unlink(trial)
+            with _temporary(folder, ".kiri-inverse."):
+                pass
         except OSError as error:
             raise OutputError(f"{path}: cannot write there ({error.strerror})", parameter=parameter) from None
         longest = _name_max(folder) - _TEMPORARY_EXTRA
@@ -212,25 +211,42 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[str], Any]) -> N
     """
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
-    try:
-        handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=folder)
-        os.close(handle)
-    except OSError as error:
-        raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
     pending = _PENDING.get()
     try:
-        write(temporary)
-        os.chmod(temporary, 0o644)
-        if pending is not None:
-            pending.append((temporary, path))
-            temporary = ""
-            return
-        os.replace(temporary, path)
+        with _temporary(folder, f".{path.name}.") as made:
+            (temporary,) = made
+            write(temporary)
+            os.chmod(temporary, 0o644)
+            if pending is not None:
+                pending.append((temporary, path))
+            else:
+                os.replace(temporary, path)
+            made.clear()  # renamed, or handed on to the set
     except OSError as error:
         raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
+
+
+@contextmanager
+def _temporary(folder: Path, prefix: str) -> Iterator[list[str]]:
+    """A new empty file in ``folder`` to write (``[its path]``), removed on the way out
+    unless the caller has emptied the list (renamed it, or handed it on). The stops are
+    held while it is made, so that none comes between the file's making and its path
+    being known here (one there would leave the file behind). Raises OSError as
+    :func:`tempfile.mkstemp` does."""
+    made: list[str] = []
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
+    try:
+        try:
+            handle, name = tempfile.mkstemp(prefix=prefix, suffix=".part", dir=folder)
+            made.append(name)
+            os.close(handle)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a stop held meanwhile is raised here
+        yield made
     finally:
-        if temporary and os.path.exists(temporary):
-            os.unlink(temporary)
+        for name in made:
+            if os.path.exists(name):
+                os.unlink(name)
 
 
 def write_json(data: dict[str, Any], path: str | os.PathLike[str]) -> None:
