@@ -20,7 +20,14 @@ the BLAS threads growing with the machine's load):
   droplet (the design, its files and its check, as a user runs it): its wall time (median
   of ``--tuned-runs``) and the eps_re it designs; the code before on one BLAS thread only
   (on the default threads its command ran for many minutes on a loaded machine: the
-  solves' table shows what the threads cost).
+  solves' table shows what the threads cost); and, in turn with them, this code's command
+  without the search (``--model mechanics``: the Eq. 4 design and its mechanics check,
+  every step the tuned command takes but its search), what the tuned command costs
+  beside its search;
+- the same two commands of this code on two targets made here, not shipped, that the
+  code was not tuned on (:data:`HELD_OUT`): an egg-shaped dome (the affine model's shape
+  of an egg at 0.12, a 301 x 71 grid) and a wide, shallow dome that takes about 80
+  ribbons (the code before is not run on them: on the egg it gave no answer in 900 s).
 
 The two versions' figures differ where the models changed in between, not only their
 speed: the table gives both. Writes outputs/benchmark-before.md.
@@ -68,6 +75,27 @@ _SOLVE = textwrap.dedent(
 )
 
 TARGETS = ("vase", "droplet")  # the shipped targets the tuned design's command runs on
+#: The command's arguments: the tuned design, and the same command without its search.
+TUNED, SEARCHLESS = ("--method", "tuned"), ("--model", "mechanics")
+
+
+def _egg_dome():  # (vertices, faces)
+    from kiri_inverse.forward.primitives import egg, predicted_surface
+
+    shape = predicted_surface(egg(35.0, 25.0, skew=0.3), 0.12, stations=301, samples=71)
+    return shape.vertices, shape.faces
+
+
+def _wide_dome():  # (vertices, faces): 144 mm long, 80 mm across, 14 mm high
+    from kiri_inverse.forward.primitives import dome
+
+    a = 72.0
+    return dome(lambda x: 35.0 * np.sqrt(np.clip(1.0 - (x / a) ** 2, 0.0, None)) * (1.0 + 0.15 * np.cos(np.pi * x / a)),
+                -a, a, height_ratio=0.35, stations=200, around=64)
+
+
+#: Targets made here, not shipped, for the tuned command: name and maker.
+HELD_OUT = (("egg dome", _egg_dome), ("wide dome", _wide_dome))
 #: The versions, in the order they run: name, source folder key, extra environment.
 VERSIONS = (
     ("now", "now", {}),
@@ -143,20 +171,59 @@ def solve_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
     return lines
 
 
+def _command(source: Path, extra: dict[str, str], target: Path, arguments: tuple[str, ...], report: Path
+             ) -> tuple[float, dict]:
+    """The command on ``target`` in a fresh process: its wall seconds and its report."""
+    wall, _ = _run(source, extra, "-m", "kiri_inverse.cli", str(target), *arguments,
+                   "-o", str(report.with_suffix(".dxf")), "--report", str(report), "-q")
+    return wall, json.loads(report.read_text())
+
+
 def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
-    versions = (VERSIONS[0], VERSIONS[2])  # the code before on one BLAS thread only: see the module's text
-    lines = _table(f"The whole command `kiri-inverse TARGET --method tuned` (wall seconds, median of {runs}, the "
-                   "versions in turn); the eps_re each version designs in brackets:", ["target"], versions)
+    """The tuned command's table, now and before, with this code's command without the
+    search beside it; then the held-out targets' (this code only)."""
+    from kiri_inverse.io.files import write_mesh
+
+    searchless = "now, without the search"
+    versions = (VERSIONS[0], VERSIONS[2], (searchless, "now", {}))  # before on one BLAS thread only: the module's text
+    by_name = {name: (key, extra) for name, key, extra in versions}
+    lines = [f"The whole command `kiri-inverse TARGET --method tuned` (wall seconds, median of {runs}, the versions in "
+             "turn; the eps_re each designs in brackets), and beside them this code's command without the search "
+             "(`--model mechanics`: the Eq. 4 design and its mechanics check, every step of the tuned command but "
+             "its search):", "",
+             "| target | now (s) | before, one BLAS thread (s) | speed-up over before | now, without the search (s) | "
+             "20 times as fast as before (s) |", "|" + " --- |" * 6]
     for target in TARGETS:
         def call(version: str) -> tuple[float, str]:
-            key, extra = VERSIONS_BY_NAME[version]
-            report = folder / f"{target}-{key}.json"  # noqa: B023 - called at once
-            wall, _ = _run(sources[key], extra, "-m", "kiri_inverse.cli", str(ROOT / "targets" / f"{target}.stl"),  # noqa: B023
-                           "--method", "tuned", "-o", str(report.with_suffix(".dxf")), "--report", str(report), "-q")
-            return wall, f"{json.loads(report.read_text())['eps_re']:.3f}"
+            key, extra = by_name[version]
+            arguments = SEARCHLESS if version == searchless else TUNED
+            wall, report = _command(sources[key], extra, ROOT / "targets" / f"{target}.stl", arguments,  # noqa: B023
+                                    folder / f"{target}-{key}.json")  # noqa: B023 - called at once
+            return wall, f"{report['eps_re']:.3f}"
 
         median, found = _timed(versions, runs, call)
-        lines.append(_row([target], median, found, 1))
+        now, before, bare = (median[name] for name, _, _ in versions)
+        lines.append(f"| {target} | {now:.1f} ({found['now']}) | {before:.1f} ({found[versions[1][0]]}) | "
+                     f"{before / now:.0f}x | {bare:.1f} | {before / 20.0:.1f} |")
+        print(lines[-1], file=sys.stderr)
+    lines += ["", f"On targets made here, not shipped (`HELD_OUT`), this code's two commands (median of {runs}, in "
+              "turn; the code before is not run on them: on the egg dome it gave no answer in 900 s):", "",
+              "| target | faces | ribbons | tuned (s) | eps_re, tuned | without the search (s) |", "|" + " --- |" * 6]
+    for name, make in HELD_OUT:
+        vertices, faces = make()
+        path = folder / f"{name.replace(' ', '-')}.stl"
+        write_mesh(vertices, faces, path)
+        reports = {}
+
+        def held(arguments: tuple[str, ...]) -> tuple[float, str]:
+            wall, reports[arguments] = _command(sources["now"], {}, path, arguments,  # noqa: B023 - called at once
+                                                folder / f"{path.stem}-{arguments[-1]}.json")  # noqa: B023
+            return wall, ""
+
+        median, _ = in_turn(runs, [TUNED, SEARCHLESS], held, seconds_of=lambda result: result[0])
+        tuned = reports[TUNED]
+        lines.append(f"| {name} | {len(faces)} | {tuned['n_ribbons']} | {median[TUNED]:.1f} | {tuned['eps_re']:.3f} | "
+                     f"{median[SEARCHLESS]:.1f} |")
         print(lines[-1], file=sys.stderr)
     return lines
 

@@ -147,6 +147,14 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
             f"{tuned[1][1].split()[0]} s;") in speed
     assert (f"(the whole command {tuned[0][1].split()[0]} and {tuned[1][1].split()[0]} s on the shipped vase and "
             "droplet, its two searches on two CPUs;") in reference
+    bare, goal = ([row[column] for row in tuned] for column in (4, 5))
+    searches = [f"{float(g) - float(b):.1f}" for b, g in zip(bare, goal, strict=True)]
+    assert (f"Without its search the command took {bare[0]} and {bare[1]} s, where 20 times as fast as before would "
+            f"be {goal[0]} and {goal[1]} s: for that the search would have to take {searches[0]} and {searches[1]} "
+            "s,") in speed
+    egg, wide = _rows(before, "egg dome")[0], _rows(before, "wide dome")[0]
+    assert (f"an egg-shaped dome of {egg[1]} faces ({egg[2]} ribbons) and a wide dome of {wide[2]} ribbons, the "
+            f"tuned command took {egg[3]} and {wide[3]} s.") in speed
 
 
 def test_the_development_notes_word_on_the_fe_mesh_is_what_the_reference_says() -> None:
