@@ -2,7 +2,8 @@
 and the mechanics model's solve.
 
     python benchmarks/run.py [--sizes 1e4 5e4 1e5 1e6] [--runs 3] [--naive-runs 3] [--mechanics-runs 3]
-                             [--tuned-runs 2] [--fe-runs 2] [--out outputs/benchmark.md]
+                             [--tuned-runs 2] [--fe-runs 1] [--fe-targets vase droplet spheroid]
+                             [--out outputs/benchmark.md]
 
 Each target is the half ellipsoid (40, 25, 20) mm as an open dome; its representative
 geodesic (at its widest station, x = 0) is the half ellipse of semi-axes 25 and 20,
@@ -33,13 +34,15 @@ Newton's method and by SLSQP (as before Newton's method), and by Newton's method
 searches one after the other in one process (``parallel=False``; else those after the
 first run in child processes alongside it), in turn ``--tuned-runs`` times.
 
-Last, the check of a shipped design under the fe model beside the mechanics model: the
-shipped vase's Eq. 4 design at its eps_re, the fe model's prediction
-(:func:`kiri_inverse.forward.models.predict`) as a design's check runs it (checked for
-stability, and settled where it is no stable equilibrium), the fe model's static path
-alone (``stability=False``) and the mechanics model's, run in turn ``--fe-runs`` times
-(needs the ``fe`` extra): each one's median seconds, the median of the fe check's and the
-mechanics model's pairs' ratios, and how many times each fe check settled its shape.
+Last, the check of the shipped designs under the fe model beside the mechanics model: each
+of ``--fe-targets``' Eq. 4 design at its eps_re (the shipped vase, droplet and
+spheroid), the fe model's prediction (:func:`kiri_inverse.forward.models.predict`) as a
+design's check runs it (checked for stability, and settled where it is no stable
+equilibrium), the fe model's static path alone (``stability=False``; timed to where it
+stops, where it stops short) and the mechanics model's, run in turn ``--fe-runs`` times a
+target (needs the ``fe`` extra): each one's median seconds, the median of the fe check's
+and the mechanics model's pairs' ratios, and how many times each fe check settled its
+shape.
 """
 
 from __future__ import annotations
@@ -135,8 +138,11 @@ def main() -> None:
     parser.add_argument("--tuned-runs", type=int, default=2,
                         help="times the tuning of the vase and the droplet is run each way in turn (0 skips; "
                              "default 2)")
-    parser.add_argument("--fe-runs", type=int, default=2,
-                        help="times the fe and the mechanics checks of the vase are run in turn (0 skips; default 2)")
+    parser.add_argument("--fe-runs", type=int, default=1,
+                        help="times the fe and the mechanics checks of each target are run in turn (0 skips; "
+                             "default 1)")
+    parser.add_argument("--fe-targets", nargs="+", default=["vase", "droplet", "spheroid"],
+                        help="the shipped targets whose Eq. 4 designs the fe check runs on (default all three)")
     parser.add_argument("--naive-runs", type=int, default=3,
                         help="times the baseline is built per size, between the command's runs (median; default 3)")
     args = parser.parse_args()
@@ -247,7 +253,7 @@ def main() -> None:
     if args.tuned_runs > 0:
         lines += ["", *tuned_lines(args.tuned_runs)]
     if args.fe_runs > 0:
-        lines += ["", *fe_lines(args.fe_runs)]
+        lines += ["", *fe_lines(args.fe_runs, args.fe_targets)]
     text = "\n".join(lines) + "\n"
     print(text)
     args.out.write_text(text)
@@ -369,46 +375,58 @@ def tuned_lines(runs: int) -> list[str]:
     return lines
 
 
-def fe_lines(runs: int) -> list[str]:
-    """The fe model's check of the shipped vase, its static path alone and the mechanics
-    model's prediction (Markdown lines): the three run in turn ``runs`` times."""
+def fe_lines(runs: int, targets: list[str]) -> list[str]:
+    """The fe model's check of each shipped target's Eq. 4 design, its static path alone and
+    the mechanics model's prediction (Markdown lines): the three run in turn ``runs`` times
+    a target. A static path that stops short of eps_re is timed to where it stops."""
     from importlib.util import find_spec
 
     from kiri_inverse import design
+    from kiri_inverse.errors import InfeasibleError
     from kiri_inverse.forward.models import predict
 
     if find_spec("openseespy") is None:
         return ["The fe model's check: not timed (the `fe` extra is not installed)."]
-    made = design(ROOT / "targets" / "vase.stl", check=False)
     runs_of = {  # what is timed: the fe check as a design's check runs it, its static path alone, mechanics
-        "fe": {"model": "fe"},
-        "fe, static path only (`stability=False`)": {"model": "fe", "stability": False},
+        "fe check": {"model": "fe"},
+        "static path alone": {"model": "fe", "stability": False},
         "mechanics": {"model": "mechanics"},
     }
-    seconds: dict[str, list[float]] = {name: [] for name in runs_of}
-    settlings = []  # the fe check's: its snaps at the strain asked
-    for _ in range(runs):
-        for name, options in runs_of.items():  # in turn, so that all see the machine alike
-            start = time.perf_counter()
-            shape = predict(made.pattern, made.eps_re, material=made.material, **options)
-            seconds[name].append(time.perf_counter() - start)
-            if name == "fe":
-                settlings.append(int(np.sum(shape.snaps > (1.0 - 1e-6) * made.eps_re)))
-    ratios = [fe / mechanics for fe, mechanics in zip(seconds["fe"], seconds["mechanics"])]
     lines = [
-        f"The check of a shipped design under the fe model: the vase's Eq. 4 design at eps_re {made.eps_re:.3f} "
-        f"({len(made.pattern.stations)} ribbons), the fe check (its run, the stability check and, where the "
-        "shape is no stable equilibrium, its settling), the fe model's static path alone and the mechanics "
-        f"prediction, run in turn {runs} times:",
+        f"The check of the shipped designs under the fe model: each target's Eq. 4 design at its eps_re, the fe check "
+        "(its run, the stability check and, where the shape is no stable equilibrium, its settling), the fe "
+        "model's static path alone (`stability=False`; where it stops short of eps_re, its time to the stop) and "
+        f"the mechanics prediction, run in turn {runs} times a target (seconds, median; fe / mechanics: the median "
+        "of the pairs' ratios; settlings: how many times each fe check settled its shape):",
         "",
-        "| model | seconds (median) |",
-        "| --- | --- |",
-        *(f"| {name} | {statistics.median(values):.2f} |" for name, values in seconds.items()),
-        "",
-        f"fe / mechanics: {statistics.median(ratios):.0f}x (median of the pairs' ratios). Settlings in each "
-        f"fe check: {', '.join(map(str, settlings))}.",
+        "| target | eps_re | ribbons | fe check (s) | fe check (min) | static path alone (s) | mechanics (s) | "
+        "fe / mechanics | settlings |",
+        "|" + " --- |" * 9,
     ]
-    print(*lines, sep="\n", file=sys.stderr)
+    for target in targets:
+        made = design(ROOT / "targets" / f"{target}.stl", check=False)
+        seconds: dict[str, list[float]] = {name: [] for name in runs_of}
+        settlings = []  # the fe check's snaps at the strain asked
+        stops: dict[str, list[float]] = {name: [] for name in runs_of}  # where a run stopped short
+        for _ in range(runs):
+            for name, options in runs_of.items():  # in turn, so that all see the machine alike
+                start = time.perf_counter()
+                try:
+                    shape = predict(made.pattern, made.eps_re, material=made.material, **options)
+                except InfeasibleError as error:
+                    stops[name].append(error.reached)
+                else:
+                    if name == "fe check":
+                        settlings.append(int(np.sum(shape.snaps > (1.0 - 1e-6) * made.eps_re)))
+                seconds[name].append(time.perf_counter() - start)
+        checked, static, mechanics = (statistics.median(seconds[name]) for name in runs_of)
+        ratio = statistics.median(fe / m for fe, m in zip(seconds["fe check"], seconds["mechanics"], strict=True))
+
+        stopped = {name: f" (stops at {max(at):.4f})" if at else "" for name, at in stops.items()}
+        lines.append(f"| {target} | {made.eps_re:.3f} | {len(made.pattern.stations)} | {checked:.2f}"
+                     f"{stopped['fe check']} | {checked / 60:.1f} | {static:.2f}{stopped['static path alone']} | "
+                     f"{mechanics:.2f} | {ratio:.0f}x | {', '.join(map(str, settlings)) or '-'} |")
+        print(lines[-1], file=sys.stderr)
     return lines
 
 

@@ -135,9 +135,11 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
             f"droplet's {droplet[1]} s against {droplet[4]} s, {droplet[5][:-1]} times;") in speed
     assert (f"The search alongside is {vase[5][:-1]} times as fast as one after the other on the vase and "
             f"{droplet[5][:-1]} times on the droplet") in development
-    checked, static = (float(_rows(bench, name)[0][1]) for name in ("fe", "fe, static path only (`stability=False`)"))
+    checks = {name: next(row for row in _rows(bench, name) if len(row) == 9) for name in ("vase", "droplet", "spheroid")}
     reference = _words("docs/REFERENCE.md")
-    assert f"the shipped vase's Eq. 4 design {checked / 60:.1f} min, its static path alone {static:.0f} s" in reference
+    vase_check, vase_static = checks["vase"][4], float(checks["vase"][5].split()[0])
+    assert f"the shipped vase's Eq. 4 design {vase_check} min, its static path alone {vase_static:.0f} s" in reference
+    assert (f"the droplet's {checks['droplet'][4]} min and the spheroid's {checks['spheroid'][4]} min") in reference
     before = (ROOT / "outputs" / "benchmark-before.md").read_text()
     solved = [_rows(before, "circle:60")[0], _rows(before, "biconcave:40x48.33:21.04")[0]]
     tuned = [_rows(before, "vase")[0], _rows(before, "droplet")[0]]
