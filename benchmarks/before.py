@@ -27,7 +27,8 @@ the BLAS threads growing with the machine's load):
 - the same two commands of this code on two targets made here, not shipped, that the
   code was not tuned on (:data:`HELD_OUT`): an egg-shaped dome (the affine model's shape
   of an egg at 0.12, a 301 x 71 grid) and a wide, shallow dome that takes about 80
-  ribbons (the code before is not run on them: on the egg it gave no answer in 900 s).
+  ribbons (the code before is not run on them: its tuned command takes about a minute a
+  target on the shipped ones).
 
 The two versions' figures differ where the models changed in between, not only their
 speed: the table gives both. Writes outputs/benchmark-before.md.
@@ -198,7 +199,7 @@ def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
             key, extra = by_name[version]
             arguments = SEARCHLESS if version == searchless else TUNED
             wall, report = _command(sources[key], extra, ROOT / "targets" / f"{target}.stl", arguments,  # noqa: B023
-                                    folder / f"{target}-{key}.json")  # noqa: B023 - called at once
+                                    folder / f"{target}-{key}-{arguments[-1]}.json")  # noqa: B023 - called at once
             return wall, f"{report['eps_re']:.3f}"
 
         median, found = _timed(versions, runs, call)
@@ -207,7 +208,7 @@ def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
                      f"{before / now:.0f}x | {bare:.1f} | {before / 20.0:.1f} |")
         print(lines[-1], file=sys.stderr)
     lines += ["", f"On targets made here, not shipped (`HELD_OUT`), this code's two commands (median of {runs}, in "
-              "turn; the code before is not run on them: on the egg dome it gave no answer in 900 s):", "",
+              "turn; the code before is not run on them):", "",
               "| target | faces | ribbons | tuned (s) | eps_re, tuned | without the search (s) |", "|" + " --- |" * 6]
     for name, make in HELD_OUT:
         vertices, faces = make()
