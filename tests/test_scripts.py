@@ -194,3 +194,37 @@ def test_the_fe_droplets_two_shapes_are_mirror_images_as_the_docs_say() -> None:
             f"{half[6]} mm") in development
     assert f"the default shape is {default[5]} % from its own mirror image" in development
     assert f"(its mirror image, to {half[5]} %)" in development
+
+
+def test_the_benchmarks_fe_table_has_a_row_a_target_and_says_where_a_run_stopped(monkeypatch) -> None:
+    """A sanity check of benchmarks/run.py's fe table, not of the fe model (stood in for, so
+    that it takes no minutes): one row for each target asked, with its design's eps_re and
+    ribbons; a run that stops short is timed and says the strain it reached; a check's
+    settlings are its snaps at eps_re."""
+    import types
+
+    import numpy as np
+    import pytest
+
+    pytest.importorskip("openseespy")
+    import kiri_inverse
+    from kiri_inverse.errors import InfeasibleError
+    from kiri_inverse.forward import models
+
+    script = load_script("benchmarks/run.py", monkeypatch)
+    made = types.SimpleNamespace(pattern=types.SimpleNamespace(stations=np.arange(5.0)), eps_re=0.2, material=None)
+    monkeypatch.setattr(kiri_inverse, "design", lambda target, check: made)
+
+    def predict(pattern, eps, material, model, stability=True):  # noqa: ANN001, ANN202
+        if model == "fe" and not stability:
+            raise InfeasibleError("stopped", reached=0.125)
+        return types.SimpleNamespace(snaps=np.array([0.1, eps]) if model == "fe" else np.zeros(0))
+
+    monkeypatch.setattr(models, "predict", predict)
+    lines = script.fe_lines(2, ["vase", "droplet"])
+    rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines if line.startswith("| vase |")
+            or line.startswith("| droplet |")]
+    assert [row[0] for row in rows] == ["vase", "droplet"]
+    for row in rows:
+        assert row[1:3] == ["0.200", "5"] and row[5].endswith("(stops at 0.1250)") and row[8] == "1, 1"
+        assert "stops" not in row[3]
