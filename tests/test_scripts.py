@@ -221,9 +221,8 @@ def test_the_benchmarks_fe_table_has_a_row_a_target_and_says_where_a_run_stopped
         return types.SimpleNamespace(snaps=np.array([0.1, eps]) if model == "fe" else np.zeros(0))
 
     monkeypatch.setattr(models, "predict", predict)
-    lines = script.fe_lines(2, ["vase", "droplet"])
-    rows = [[cell.strip() for cell in line.strip("|").split("|")] for line in lines if line.startswith("| vase |")
-            or line.startswith("| droplet |")]
+    table = "\n".join(script.fe_lines(2, ["vase", "droplet"]))
+    rows = _rows(table, "vase") + _rows(table, "droplet")
     assert [row[0] for row in rows] == ["vase", "droplet"]
     for row in rows:
         assert row[1:3] == ["0.200", "5"] and row[5].endswith("(stops at 0.1250)") and row[8] == "1, 1"
