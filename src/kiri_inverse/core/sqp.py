@@ -111,9 +111,10 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
     y, z = _multipliers(point, working)
     scale = getattr(problem, "scale", None) or float(np.abs(point.gradient).max(initial=0.0)) or 1.0
     penalty, levenberg, error = 0.0, 0.0, np.inf
+    buffers = _Buffers()
     for iteration in range(iterations):
         dx, y_new, z_new, working, guarded = _step(problem, x, point, guards(x), y, z, working, levenberg,
-                                                   feasibility, scale)
+                                                   feasibility, scale, buffers)
         error = _error(point, y_new, z_new, scale)
         if not guarded and error <= tolerance and _infeasibility(point) <= feasibility:
             return Solution(x, y_new, z_new, True, iteration, error)
@@ -172,67 +173,112 @@ def _multipliers(point: Point, working: npt.NDArray[np.intp]) -> tuple[Array, Ar
     return nu[: len(point.equalities)], z
 
 
+class _Buffers:
+    """The large arrays a minimization's steps write again and again, kept from step to
+    step. New ones each step would be fresh memory each time: the C library gives the
+    pages of a large array back to the system when it is freed, and the next one is
+    faulted in page by page (measured: 3000 page faults in a cold solve of the mechanics
+    chain, a fifth of its time)."""
+
+    def __init__(self) -> None:
+        self._held: dict[str, Array] = {}
+
+    def get(self, name: str, shape: tuple[int, int], order: str = "C") -> Array:
+        """An array of ``shape`` (its values left as they were), in ``order``."""
+        size = shape[0] * shape[1]
+        held = self._held.get(name)
+        if held is None or held.size < size:
+            held = self._held[name] = np.empty(2 * size)  # room for a step with more rows
+        return held[:size].reshape(shape, order=order)
+
+
 def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array], y: Array, z: Array,
-          working: npt.NDArray[np.intp], levenberg: float, feasibility: float, scale: float):  # noqa: ANN202
+          working: npt.NDArray[np.intp], levenberg: float, feasibility: float, scale: float,
+          buffers: _Buffers):  # noqa: ANN202
     """The step of the quadratic model on the working set, and the model's multipliers;
     the working set as the step left it, and whether a guard stopped the step:
     ``(dx, y, z, working, guarded)``.
 
     The guards ``g + G dx >= 0`` are taken as inequalities after the problem's own (index
     ``m`` on), for this step only. Those that the step would break join the working set;
-    those whose multipliers are negative leave it, and do not join it again in this step."""
+    those whose multipliers are negative leave it, and do not join it again in this step.
+
+    The matrix is factorized for the working set the step starts with (its rows the
+    ``base``) and again only when one of those leaves it: a row that joins enters through
+    the Schur complement alone (``K`` is positive definite already, so it stays so on the
+    smaller tangent space, and ``rho A'A`` vanishes on the constraints, whichever rows it
+    holds: the step is the same)."""
     # Symmetric: its transpose is the same matrix in Fortran's order, which LAPACK takes.
     hessian = np.asfortranarray(problem.hessian(x, point, y, z).T)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
     m_eq, m = len(point.equalities), len(point.inequalities)
-    values = np.concatenate([point.inequalities, guards[0]])
-    jacobian = np.vstack([point.inequality_jacobian, guards[1]])
-    delta = 0.0
-    held = np.zeros(len(values), dtype=bool)  # the working set
-    held[working] = True
+    values = np.concatenate([point.equalities, point.inequalities, guards[0]])  # every row, the equalities first
+    jacobian = np.concatenate([point.equality_jacobian, point.inequality_jacobian, guards[1]],
+                              out=buffers.get("jacobian", (len(values), len(x))))
+    held = np.zeros(len(values), dtype=bool)  # the working set, the equalities always in it
+    held[:m_eq] = True
+    held[m_eq + working] = True
     released = np.zeros(len(values), dtype=bool)  # let go in this step
-    diagonal = np.diag_indices(len(x))
-    limit = 2 * len(values) + 2
+    limit = 2 * (len(values) - m_eq) + 2
+    base = None  # the rows the factorization holds
+    delta = 0.0
     for attempt in range(limit):
         last = attempt == limit - 1  # no more changes of the working set: its step stands
-        working = np.flatnonzero(held)
-        a = np.vstack([point.equality_jacobian, jacobian[working]])
-        c = np.concatenate([point.equalities, values[working]])
-        rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
-        # The upper triangle of W + rho A'A, which is all the factorization reads.
-        matrix = _syrk(rho, a, beta=1.0, c=hessian, trans=1, lower=0)
-        gradient = point.gradient + rho * (c @ a)
-        while True:
-            shifted = matrix.copy(order="F")
-            shifted[diagonal] += delta + levenberg * size
-            factor, info = _potrf(shifted, lower=False, overwrite_a=True, clean=False)
-            if info == 0:
-                break
-            delta = max(1e-10 * size, 10.0 * delta)
-        # With the matrix R'R: X = R'^-1 [g, A'], so that A K^-1 A' = X_A' X_A, A K^-1 g = X_A' X_g
-        # and the step R^-1 (X_A nu - X_g).
-        solved, _ = _trtrs(factor, np.column_stack([gradient, a.T]), lower=0, trans=1)
-        root_g, root_a = solved[:, 0], solved[:, 1:]
+        rows = np.flatnonzero(held)
+        if base is None or not held[base].all():
+            base = rows
+            factor, gradient, delta = _factorized(hessian, size, point.gradient, jacobian[base], values[base],
+                                                  levenberg, delta, buffers.get("matrix", hessian.shape, "F"))
+            # X = R'^-1 [g, A'] for each row as it first joins: A K^-1 A' = X_A' X_A, A K^-1 g = X_A' X_g.
+            roots = buffers.get("roots", (len(x), len(values)), "F")
+            solved = np.zeros(len(values), dtype=bool)
+            root_g = _trtrs(factor, gradient, lower=0, trans=1)[0]
+        new = rows[~solved[rows]]
+        if len(new):
+            roots[:, new] = _trtrs(factor, jacobian[new].T, lower=0, trans=1)[0]
+            solved[new] = True
+        root_a, c = roots[:, rows], values[rows]
         schur, right = root_a.T @ root_a, root_a.T @ root_g - c
         try:
             nu = np.linalg.solve(schur, right)
         except LinAlgError:  # dependent constraints in the working set
             nu = np.linalg.lstsq(schur, right, rcond=1e-12)[0]
-        dx = _trtrs(factor, (root_a @ nu - root_g)[:, None], lower=0, trans=0)[0][:, 0]
+        # The step R^-1 (X_A nu - X_g).
+        dx = _trtrs(factor, root_a @ nu - root_g, lower=0, trans=0)[0]
         pulling = nu[m_eq:] < -1e-12 * scale
         if pulling.any() and not last:  # let go of those pulling the wrong way
-            held[working[pulling]] = False
-            released[working[pulling]] = True
+            held[rows[m_eq:][pulling]] = False
+            released[rows[m_eq:][pulling]] = True
             continue
         broken = ~held & ~released & (values + jacobian @ dx < -feasibility)
         if broken.any() and not last:
             held |= broken
             continue
         break
+    inequalities = rows[m_eq:] - m_eq
     z_new = np.zeros(m)
-    own = working < m
-    z_new[working[own]] = nu[m_eq:][own]
-    return dx, nu[:m_eq], z_new, working[own], bool((~own).any())
+    own = inequalities < m
+    z_new[inequalities[own]] = nu[m_eq:][own]
+    return dx, nu[:m_eq], z_new, inequalities[own], bool((~own).any())
+
+
+def _factorized(hessian: Array, size: float, gradient: Array, a: Array, c: Array, levenberg: float,
+                delta: float, out: Array) -> tuple[Array, Array, float]:
+    """The Cholesky factor ``R`` (upper, in ``out``: Fortran's order, the Hessian's shape)
+    of ``W + rho A'A + (delta + levenberg size) I``, the model's gradient with its
+    ``rho A'c``, and the ``delta`` that made it positive definite (raised from the one
+    given, 1e-10 of the Hessian's largest entry first, ten times a try)."""
+    rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
+    diagonal = np.diag_indices(len(gradient))
+    while True:
+        # The upper triangle of W + rho A'A, which is all the factorization reads, made in place.
+        np.copyto(out, hessian)
+        _syrk(rho, a, beta=1.0, c=out, trans=1, lower=0, overwrite_c=1)
+        out[diagonal] += delta + levenberg * size
+        factor, info = _potrf(out, lower=False, overwrite_a=True, clean=False)
+        if info == 0:
+            return factor, gradient + rho * (c @ a), delta
+        delta = max(1e-10 * size, 10.0 * delta)
 
 
 def _error(point: Point, y: Array, z: Array, scale: float) -> float:
