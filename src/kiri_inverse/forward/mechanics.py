@@ -76,14 +76,15 @@ BEND = 1.0
 BACK_TO = 0.2
 
 
-def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array, Array]:
-    """Energy of each ribbon and its derivative with respect to its chord.
+def _ribbon_energy(chord: Array, length: Array, stiffness: float, k: Array | None = None) -> tuple[Array, Array]:
+    """Energy of each ribbon and its derivative with respect to its chord (``k``: the
+    ribbons' moduli at ``chord``, where the caller has them).
 
     Past ``c = L`` (not allowed at the solution) it is continued by its tangent, so the
     optimizer sees a smooth function.
     """
     ratio = chord / length
-    k = moduli_from_chord_ratios(ratio)
+    k = moduli_from_chord_ratios(ratio) if k is None else k
     energy = bending_energy(length, k, stiffness)
     force = end_force(length, k, stiffness)
     taut = ratio >= 1.0
@@ -93,15 +94,15 @@ def _ribbon_energy(chord: Array, length: Array, stiffness: float) -> tuple[Array
     return energy, -force
 
 
-def _ribbon_stiffness(chord: Array, length: Array, stiffness: float) -> Array:
+def _ribbon_stiffness(chord: Array, length: Array, stiffness: float, k: Array) -> Array:
     """``d^2 U / dc^2`` of each ribbon (:func:`_ribbon_energy`): ``-dF/dc`` with
     ``F = 4 EI K^2 / L^2`` and ``c = L (2 E / K - 1)``, so ``dF/dk / (L dr/dk)``; it tends to
     ``pi^2 EI / (2 L^3)`` at the taut limit (``k -> 0``, here held at k = 1e-3) and is 0 past
-    it, where the energy is continued by its tangent."""
+    it, where the energy is continued by its tangent; ``k`` the ribbons' moduli at ``chord``."""
     from scipy.special import ellipe, ellipk
 
     ratio = chord / length
-    k = np.clip(moduli_from_chord_ratios(ratio), 1e-3, None)
+    k = np.clip(k, 1e-3, None)
     m = k * k
     big_k, big_e = ellipk(m), ellipe(m)
     dk_big = (big_e - (1.0 - m) * big_k) / (k * (1.0 - m))
@@ -128,7 +129,7 @@ class _Chain:
         steps = self.steps[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
         return np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
 
-    @property
+    @cached_property
     def joints(self) -> Array:
         """The length each joint's bending is spread over (``N + 1``, the ends included):
         half of each segment beside it, a whole one at an end (its mirror image is the other)."""
@@ -156,6 +157,13 @@ class _Chain:
         ``above[j - 1] @ (steps sin phi)``."""
         segments = np.arange(len(self.steps))
         return (segments[None, :] < segments[1:, None]).astype(float)
+
+    @cached_property
+    def slack_rows(self) -> Array:
+        """The slack constraints' rows over each segment's rise, ``(q + N - 1, N)``: the
+        ribbons' ``-2 holds`` and the inner nodes' ``above`` (their Jacobian is these times
+        ``steps cos phi``)."""
+        return np.vstack([-2.0 * self.holds, self.above])
 
     @cached_property
     def turning(self) -> Array:
@@ -277,17 +285,18 @@ def energy_hessian(
     end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
     ends = 4.0 * _joint_stiffness(end, boundary_stiffness, joints[[0, -1]], cap[[0, -1]])
     chord = 2.0 * chain.attachment_y(phi)
-    _, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness)
+    k = moduli_from_chord_ratios(chord / chain.lengths)
+    _, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness, k)
     jacobian = chain.attachment_jacobian(phi)
-    hessian = 4.0 * (jacobian.T * _ribbon_stiffness(chord, chain.lengths, ribbon_stiffness)) @ jacobian
+    hessian = (jacobian.T * (4.0 * _ribbon_stiffness(chord, chain.lengths, ribbon_stiffness, k))) @ jacobian
     diagonal = -2.0 * (d_chord @ chain.holds) * chain.steps * np.sin(phi)
     diagonal[1:] += inner
     diagonal[:-1] += inner
     diagonal[[0, -1]] += ends
-    hessian[np.diag_indices_from(hessian)] += diagonal
-    off = np.arange(len(phi) - 1)
-    hessian[off, off + 1] -= inner
-    hessian[off + 1, off] -= inner
+    n = len(phi)
+    hessian.flat[:: n + 1] += diagonal  # the diagonal, and the joints' off it
+    hessian.flat[1 :: n + 1] -= inner
+    hessian.flat[n :: n + 1] -= inner
     return hessian
 
 
@@ -321,8 +330,7 @@ class _Energy:
         return np.concatenate([self.chain.lengths - 2.0 * self.chain.attachments(heights), heights[1:-1]])
 
     def slack_jacobian(self, phi: Array) -> Array:
-        rises = self.chain.steps * np.cos(phi)
-        return np.vstack([-2.0 * self.chain.holds * rises[None, :], self.chain.above * rises[None, :]])
+        return self.chain.slack_rows * (self.chain.steps * np.cos(phi))[None, :]
 
     def at(self, phi: Array) -> sqp.Point:
         energy, gradient = energy_terms(phi, self.chain, *self.stiffness)
@@ -351,7 +359,7 @@ class _Energy:
         ribbons = len(self.chain.lengths)
         sine = y[1] - 2.0 * (z[:ribbons] @ self.chain.holds) + z[ribbons:] @ self.chain.above
         hessian = energy_hessian(phi, self.chain, *self.stiffness)
-        hessian[np.diag_indices_from(hessian)] += self.chain.steps * (y[0] * np.cos(phi) + sine * np.sin(phi))
+        hessian.flat[:: len(phi) + 1] += self.chain.steps * (y[0] * np.cos(phi) + sine * np.sin(phi))
         return hessian
 
 
