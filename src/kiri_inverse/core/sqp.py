@@ -42,9 +42,10 @@ from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg import LinAlgError
 from scipy.linalg.blas import dsyrk as _syrk
-from scipy.linalg.lapack import dpotrf as _potrf, dtrtrs as _trtrs
+from scipy.linalg.lapack import dgesv as _gesv
+from scipy.linalg.lapack import dpotrf as _potrf
+from scipy.linalg.lapack import dtrtrs as _trtrs
 
 __all__ = ["Point", "Problem", "Solution", "minimize"]
 
@@ -239,10 +240,7 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
             solved[new] = True
         root_a, c = roots[:, rows], values[rows]
         schur, right = root_a.T @ root_a, root_a.T @ root_g - c
-        try:
-            nu = np.linalg.solve(schur, right)
-        except LinAlgError:  # dependent constraints in the working set
-            nu = np.linalg.lstsq(schur, right, rcond=1e-12)[0]
+        nu = _solved(schur, right)
         # The step R^-1 (X_A nu - X_g).
         dx = _trtrs(factor, root_a @ nu - root_g, lower=0, trans=0)[0]
         pulling = nu[m_eq:] < -1e-12 * scale
@@ -260,6 +258,16 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     own = inequalities < m
     z_new[inequalities[own]] = nu[m_eq:][own]
     return dx, nu[:m_eq], z_new, inequalities[own], bool((~own).any())
+
+
+def _solved(schur: Array, right: Array) -> Array:
+    """``schur^-1 right`` (LAPACK's LU, as numpy's ``solve``, without its wrapping: a step's
+    Schur complements are small), by least squares where the working set's constraints
+    are dependent."""
+    if not len(right):
+        return right
+    nu, info = _gesv(schur, right)[2:]
+    return nu if info == 0 else np.linalg.lstsq(schur, right, rcond=1e-12)[0]
 
 
 def _factorized(hessian: Array, size: float, gradient: Array, a: Array, c: Array, levenberg: float,
