@@ -129,3 +129,43 @@ def test_a_second_order_correction_takes_the_newton_step_the_merit_rejects(monke
     assert found.y[0] == pytest.approx(1.5, rel=1e-9)
     monkeypatch.setattr(sqp, "_corrected", lambda problem, x, dx, point, trial, fall, *rest: (dx, trial, fall))
     assert not sqp.minimize(_Maratos(), start, iterations=8).success
+
+
+class _Simplex:
+    """The point of the simplex x >= 0, sum(x) = 1 nearest ``aim``: a quadratic with linear
+    constraints, so that one step's model is the problem itself."""
+
+    def __init__(self, aim):
+        self.aim = np.asarray(aim, dtype=float)
+
+    def at(self, x):
+        n = len(x)
+        return sqp.Point(0.5 * float((x - self.aim) @ (x - self.aim)), x - self.aim, np.array([x.sum() - 1.0]),
+                         np.ones((1, n)), x.copy(), np.eye(n))
+
+    def hessian(self, x, point, y, z):
+        return np.eye(len(x))
+
+
+def test_a_step_whose_working_set_changes_is_the_exact_step_of_the_working_set_it_ends_with():
+    # From (0, 0.5, 0.5, 0), x0 = 0 and x3 = 0 held: on them the step goes to (0, 0.85,
+    # 0.15, 0), where both pull the wrong way and are let go, which takes them out of the
+    # matrix the step factorizes; the step on the equality alone goes to the aim, where
+    # x2 < 0 joins (through the Schur complement, the matrix kept). Whatever the working
+    # set it ends with, the step must be the exact solution of the quadratic model on it:
+    # the KKT system solved whole. Kept in the matrix after they left, the two rows' rho a a'
+    # bend the step (by 0.3); a row that joins solved with R instead of R' ends it elsewhere.
+    problem, x = _Simplex([0.8, 0.5, -0.2, -0.1]), np.array([0.0, 0.5, 0.5, 0.0])
+    point = problem.at(x)
+    working = np.flatnonzero(point.inequalities <= 1e-10)
+    assert list(working) == [0, 3]
+    dx, y, z, ended, guarded = sqp._step(problem, x, point, (np.zeros(0), np.zeros((0, 4))), np.zeros(1),
+                                             np.zeros(4), working, 0.0, 1e-10, 1.0, sqp._Buffers())
+    assert list(ended) == [2] and not guarded
+    a = np.vstack([point.equality_jacobian, point.inequality_jacobian[ended]])
+    c = np.concatenate([point.equalities, point.inequalities[ended]])
+    kkt = np.block([[np.eye(4), -a.T], [a, np.zeros((len(a), len(a)))]])
+    exact = np.linalg.solve(kkt, np.concatenate([-point.gradient, -c]))
+    np.testing.assert_allclose(dx, exact[:4], atol=1e-14)
+    np.testing.assert_allclose(x + dx, [0.8 - 1 / 15, 0.5 - 1 / 15, 0.0, -0.1 - 1 / 15], atol=1e-14)  # y = -1/15
+    np.testing.assert_allclose(np.concatenate([y, z[ended]]), exact[4:], atol=1e-14)
