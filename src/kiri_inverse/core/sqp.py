@@ -11,7 +11,10 @@ would break inequalities outside it adds those, and those whose multipliers come
 negative are let go, together, not to join again in that step (one at a time, the inner
 loop took three times as many factorizations on the mechanics chain). The model is
 convexified on the constraints' tangent space (``W + rho A'A``, which does not change
-the step, plus ``delta I`` until its Cholesky factorization exists), and a step that
+the step, plus ``delta I`` until its Cholesky factorization exists) and factorized once a
+step, for the working set the step starts with (a row that joins it within the step
+enters through the Schur complement, one of those rows let go makes a new
+factorization), and a step that
 does not lower the l1 merit function ``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of
 what the model predicts is replaced by a shorter one bent towards steepest descent (a
 Levenberg term ``lambda I``, relative to the Hessian's largest entry: at least 1e-4 and
