@@ -181,8 +181,8 @@ class _Buffers:
     """The large arrays a minimization's steps write again and again, kept from step to
     step. New ones each step would be fresh memory each time: the C library gives the
     pages of a large array back to the system when it is freed, and the next one is
-    faulted in page by page (measured: 3000 page faults in a cold solve of the mechanics
-    chain, a fifth of its time)."""
+    faulted in page by page (measured: 3000 page faults and 9 ms of system time in a cold
+    solve of the mechanics chain of 36-48 ms)."""
 
     def __init__(self) -> None:
         self._held: dict[str, Array] = {}
