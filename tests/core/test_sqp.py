@@ -140,8 +140,9 @@ class _Simplex:
 
     def at(self, x):
         n = len(x)
-        return sqp.Point(0.5 * float((x - self.aim) @ (x - self.aim)), x - self.aim, np.array([x.sum() - 1.0]),
-                         np.ones((1, n)), x.copy(), np.eye(n))
+        value = 0.5 * float((x - self.aim) @ (x - self.aim))
+        equality = np.array([x.sum() - 1.0])
+        return sqp.Point(value, x - self.aim, equality, np.ones((1, n)), x.copy(), np.eye(n))
 
     def hessian(self, x, point, y, z):
         return np.eye(len(x))
@@ -159,13 +160,15 @@ def test_a_step_whose_working_set_changes_is_the_exact_step_of_the_working_set_i
     point = problem.at(x)
     working = np.flatnonzero(point.inequalities <= 1e-10)
     assert list(working) == [0, 3]
-    dx, y, z, ended, guarded = sqp._step(problem, x, point, (np.zeros(0), np.zeros((0, 4))), np.zeros(1),
-                                             np.zeros(4), working, 0.0, 1e-10, 1.0, sqp._Buffers())
+    no_guards = (np.zeros(0), np.zeros((0, 4)))
+    dx, y, z, ended, guarded = sqp._step(problem, x, point, no_guards, np.zeros(1), np.zeros(4),
+                                         working, 0.0, 1e-10, 1.0, sqp._Buffers())
     assert list(ended) == [2] and not guarded
     a = np.vstack([point.equality_jacobian, point.inequality_jacobian[ended]])
     c = np.concatenate([point.equalities, point.inequalities[ended]])
     kkt = np.block([[np.eye(4), -a.T], [a, np.zeros((len(a), len(a)))]])
     exact = np.linalg.solve(kkt, np.concatenate([-point.gradient, -c]))
     np.testing.assert_allclose(dx, exact[:4], atol=1e-14)
-    np.testing.assert_allclose(x + dx, [0.8 - 1 / 15, 0.5 - 1 / 15, 0.0, -0.1 - 1 / 15], atol=1e-14)  # y = -1/15
+    # y = -1/15: x0 + x1 + x3 = 1.2 + 3 y = 1.
+    np.testing.assert_allclose(x + dx, [0.8 - 1 / 15, 0.5 - 1 / 15, 0.0, -0.1 - 1 / 15], atol=1e-14)
     np.testing.assert_allclose(np.concatenate([y, z[ended]]), exact[4:], atol=1e-14)

@@ -216,7 +216,8 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     hessian = np.asfortranarray(problem.hessian(x, point, y, z).T)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
     m_eq, m = len(point.equalities), len(point.inequalities)
-    values = np.concatenate([point.equalities, point.inequalities, guards[0]])  # every row, the equalities first
+    # Every row, the equalities first.
+    values = np.concatenate([point.equalities, point.inequalities, guards[0]])
     jacobian = np.concatenate([point.equality_jacobian, point.inequality_jacobian, guards[1]],
                               out=buffers.get("jacobian", (len(values), len(x))))
     held = np.zeros(len(values), dtype=bool)  # the working set, the equalities always in it
@@ -231,9 +232,11 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
         rows = np.flatnonzero(held)
         if base is None or not held[base].all():
             base = rows
-            factor, gradient, delta = _factorized(hessian, size, point.gradient, jacobian[base], values[base],
-                                                  levenberg, delta, buffers.get("matrix", hessian.shape, "F"))
-            # X = R'^-1 [g, A'] for each row as it first joins: A K^-1 A' = X_A' X_A, A K^-1 g = X_A' X_g.
+            matrix = buffers.get("matrix", hessian.shape, "F")
+            factor, gradient, delta = _factorized(hessian, size, point.gradient, jacobian[base],
+                                                  values[base], levenberg, delta, matrix)
+            # X = R'^-1 [g, A'] for each row as it first joins:
+            # A K^-1 A' = X_A' X_A and A K^-1 g = X_A' X_g.
             roots = buffers.get("roots", (len(x), len(values)), "F")
             solved = np.zeros(len(values), dtype=bool)
             root_g = _trtrs(factor, gradient, lower=0, trans=1)[0]
