@@ -214,15 +214,13 @@ def tuned_lines(sources: dict[str, Path], runs: int, folder: Path) -> list[str]:
         vertices, faces = make()
         path = folder / f"{name.replace(' ', '-')}.stl"
         write_mesh(vertices, faces, path)
-        reports = {}
 
-        def held(arguments: tuple[str, ...]) -> tuple[float, str]:
-            wall, reports[arguments] = _command(sources["now"], {}, path, arguments,  # noqa: B023 - called at once
-                                                folder / f"{path.stem}-{arguments[-1]}.json")  # noqa: B023
-            return wall, ""
+        def held(arguments: tuple[str, ...]) -> tuple[float, dict]:
+            return _command(sources["now"], {}, path, arguments,  # noqa: B023 - called at once
+                            folder / f"{path.stem}-{arguments[-1]}.json")  # noqa: B023
 
-        median, _ = in_turn(runs, [TUNED, SEARCHLESS], held, seconds_of=lambda result: result[0])
-        tuned = reports[TUNED]
+        median, last = in_turn(runs, [TUNED, SEARCHLESS], held, seconds_of=lambda result: result[0])
+        tuned = last[TUNED][1]  # the tuned command's report
         lines.append(f"| {name} | {len(faces)} | {tuned['n_ribbons']} | {median[TUNED]:.1f} | {tuned['eps_re']:.3f} | "
                      f"{median[SEARCHLESS]:.1f} |")
         print(lines[-1], file=sys.stderr)
