@@ -32,6 +32,7 @@ __all__ = [
     "ellipeinc",
     "end_angle",
     "end_force",
+    "energy_and_force",
     "fit_elastica",
     "max_modulus",
     "moduli_from_chord_ratios",
@@ -115,21 +116,30 @@ def peak_curvature(length: npt.ArrayLike, k: float) -> Array:
 
 def bending_energy(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
     """Bending energy ``U = 8 EI K (E - (1 - k^2) K) / L`` of ribbons (elementwise)."""
-    m = np.asarray(k, dtype=float) ** 2
-    K, E = _special().ellipk(m), _special().ellipe(m)
-    return np.asarray(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / np.asarray(length, dtype=float))
+    return energy_and_force(length, k, bending_stiffness)[0]
 
 
 def end_force(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> Array:
     """Compressive end force ``P = EI lam^2 = 4 EI K^2 / L^2`` (``-dU/dchord``; Euler's at k = 0)."""
-    K = _special().ellipk(np.asarray(k, dtype=float) ** 2)
-    return np.asarray(4.0 * bending_stiffness * K**2 / np.asarray(length, dtype=float) ** 2)
+    return energy_and_force(length, k, bending_stiffness)[1]
+
+
+def energy_and_force(length: npt.ArrayLike, k: npt.ArrayLike, bending_stiffness: float) -> tuple[Array, Array]:
+    """:func:`bending_energy` and :func:`end_force` of ribbons together, from one evaluation
+    of the complete integrals."""
+    m = np.asarray(k, dtype=float) ** 2
+    length = np.asarray(length, dtype=float)
+    K, E = _special().ellipk(m), _special().ellipe(m)
+    return (np.asarray(8.0 * bending_stiffness * K * (E - (1.0 - m) * K) / length),
+            np.asarray(4.0 * bending_stiffness * K**2 / length**2))
 
 
 @cache
 def _ratio_table() -> tuple[Array, Array]:
     k = np.linspace(0.0, max_modulus(), 20001)
-    return chord_ratio(k)[::-1], k[::-1]  # chord ratio ascending
+    # The chord ratio ascending, in memory in that order: np.interp copies a table that is
+    # not (a reversed view), which took 9 times as long as the look-up itself.
+    return np.ascontiguousarray(chord_ratio(k)[::-1]), np.ascontiguousarray(k[::-1])
 
 
 def moduli_from_chord_ratios(ratios: npt.ArrayLike) -> Array:

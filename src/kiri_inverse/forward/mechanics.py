@@ -43,12 +43,13 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
 
-from ..core.elastica import bending_energy, end_force, moduli_from_chord_ratios, rise
+from ..core.elastica import energy_and_force, moduli_from_chord_ratios, rise
 from ..core.geometry import perimeter_preserving_scale, upper_half, widths
 from ..core import sqp
 from ..core.numeric import bisect, one_blas_thread
@@ -85,8 +86,7 @@ def _ribbon_energy(chord: Array, length: Array, stiffness: float, k: Array | Non
     """
     ratio = chord / length
     k = moduli_from_chord_ratios(ratio) if k is None else k
-    energy = bending_energy(length, k, stiffness)
-    force = end_force(length, k, stiffness)
+    energy, force = energy_and_force(length, k, stiffness)
     taut = ratio >= 1.0
     euler = np.pi**2 * stiffness / length**2
     energy = np.where(taut, -euler * (chord - length), energy)
@@ -112,6 +112,18 @@ def _ribbon_stiffness(chord: Array, length: Array, stiffness: float, k: Array) -
     return np.where(ratio >= 1.0, 0.0, -d_force / (length * d_ratio))
 
 
+class _State(NamedTuple):
+    """The chain at one set of directions ``phi``: what its energy, its constraints and
+    their derivatives share, each made once (:meth:`_Chain.state`)."""
+
+    phi: Array  # (N,)
+    run: Array  # (N,) each segment's steps cos phi
+    rise: Array  # (N,) and its steps sin phi
+    nodes: Array  # (N + 1, 2)
+    chord: Array  # (q,) the ribbons' chords
+    k: Array  # (q,) their moduli
+
+
 @dataclass(frozen=True)
 class _Chain:
     """The upper half of the boundary as a chain, and where the ribbons hold it."""
@@ -126,8 +138,21 @@ class _Chain:
     unbraced: Array  # (N + 1,) the boundary's unbraced length at each joint (0 and N: the ends)
 
     def nodes(self, phi: Array) -> Array:
-        steps = self.steps[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
-        return np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+        return self._nodes(self.steps * np.cos(phi), self.steps * np.sin(phi))
+
+    @staticmethod
+    def _nodes(run: Array, rise: Array) -> Array:
+        """The nodes of segments that run ``run`` along x and rise ``rise``, from the origin."""
+        nodes = np.zeros((len(run) + 1, 2))
+        np.cumsum(run, out=nodes[1:, 0])
+        np.cumsum(rise, out=nodes[1:, 1])
+        return nodes
+
+    def state(self, phi: Array) -> _State:
+        run, rise = self.steps * np.cos(phi), self.steps * np.sin(phi)
+        nodes = self._nodes(run, rise)
+        chord = 2.0 * self.attachments(nodes[:, 1])
+        return _State(phi, run, rise, nodes, chord, moduli_from_chord_ratios(chord / self.lengths))
 
     @cached_property
     def joints(self) -> Array:
@@ -139,9 +164,6 @@ class _Chain:
         """Where the ribbons hold a chain whose nodes are ``nodes`` (``(N + 1, d)`` -> ``(q, d)``)."""
         w = self.weight.reshape((-1,) + (1,) * (nodes.ndim - 1))
         return (1.0 - w) * nodes[self.node] + w * nodes[self.node + 1]
-
-    def attachment_y(self, phi: Array) -> Array:
-        return self.attachments(self.nodes(phi)[:, 1])
 
     @cached_property
     def holds(self) -> Array:
@@ -177,9 +199,21 @@ class _Chain:
         rows[inner, inner - 1], rows[inner, inner] = -1.0, 1.0
         return rows
 
-    def attachment_jacobian(self, phi: Array) -> Array:
-        """d y_attachment / d phi, ``(q, N)``."""
-        return self.holds * (self.steps * np.cos(phi))[None, :]
+    def turn(self, phi: Array) -> Array:
+        """``turning @ (phi - phi0)``, made from the differences (``N + 1``)."""
+        change = phi - self.phi0
+        turn = np.empty(len(phi) + 1)
+        turn[1:-1] = change[1:] - change[:-1]
+        turn[[0, -1]] = 2.0 * change[[0, -1]]
+        return turn
+
+    @cached_property
+    def counts(self) -> Array:
+        """How many times each joint counts in the whole boundary (``N + 1``): twice, once in
+        each half, but an end, where the halves meet, once."""
+        counts = np.full(len(self.steps) + 1, 2.0)
+        counts[[0, -1]] = 1.0
+        return counts
 
 
 def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
@@ -257,21 +291,7 @@ def energy_terms(
     ``lateral`` is ``pi sqrt(E I_z G J)`` of the boundary ribbon (N mm^2): a joint's moment
     is capped at ``lateral / L_u``; ``inf`` keeps the boundary elastic at any moment.
     """
-    cap = lateral / chain.unbraced
-    turn = np.diff(phi) - np.diff(chain.phi0)
-    joints = chain.joints
-    inner, inner_moment = _joint_energy(turn, boundary_stiffness, joints[1:-1], cap[1:-1])
-    # At each end the two halves meet, turning by twice the end segment's change.
-    end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
-    ends, end_moment = _joint_energy(end, boundary_stiffness, joints[[0, -1]], cap[[0, -1]])
-    grad = np.zeros_like(phi)
-    grad[1:] += 2.0 * inner_moment  # both halves
-    grad[:-1] -= 2.0 * inner_moment
-    grad[[0, -1]] += 2.0 * end_moment
-    chord = 2.0 * chain.attachment_y(phi)
-    energy, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness)
-    grad += 2.0 * d_chord @ chain.attachment_jacobian(phi)
-    return float(2.0 * inner.sum() + ends.sum() + energy.sum()), grad
+    return _Energy(chain, boundary_stiffness, ribbon_stiffness, lateral).terms(phi)
 
 
 def energy_hessian(
@@ -279,25 +299,18 @@ def energy_hessian(
 ) -> Array:
     """The Hessian of :func:`energy_terms`' energy (analytic, ``(N, N)``): the joints'
     (tridiagonal) and the ribbons' through their chords."""
-    cap = lateral / chain.unbraced
-    joints = chain.joints
-    inner = 2.0 * _joint_stiffness(np.diff(phi) - np.diff(chain.phi0), boundary_stiffness, joints[1:-1], cap[1:-1])
-    end = 2.0 * np.array([phi[0] - chain.phi0[0], phi[-1] - chain.phi0[-1]])
-    ends = 4.0 * _joint_stiffness(end, boundary_stiffness, joints[[0, -1]], cap[[0, -1]])
-    chord = 2.0 * chain.attachment_y(phi)
-    k = moduli_from_chord_ratios(chord / chain.lengths)
-    _, d_chord = _ribbon_energy(chord, chain.lengths, ribbon_stiffness, k)
-    jacobian = chain.attachment_jacobian(phi)
-    hessian = (jacobian.T * (4.0 * _ribbon_stiffness(chord, chain.lengths, ribbon_stiffness, k))) @ jacobian
-    diagonal = -2.0 * (d_chord @ chain.holds) * chain.steps * np.sin(phi)
-    diagonal[1:] += inner
-    diagonal[:-1] += inner
-    diagonal[[0, -1]] += ends
-    n = len(phi)
-    hessian.flat[:: n + 1] += diagonal  # the diagonal, and the joints' off it
-    hessian.flat[1 :: n + 1] -= inner
-    hessian.flat[n :: n + 1] -= inner
-    return hessian
+    problem = _Energy(chain, boundary_stiffness, ribbon_stiffness, lateral)
+    state = chain.state(phi)
+    return problem.energy_hessian(state, problem.energy(state)[2])
+
+
+@dataclass(frozen=True)
+class _Point(sqp.Point):
+    """A point of the chain's minimization, with what its Hessian shares with it: the
+    chain's state and the ribbons' pull on each segment's rise (:meth:`_Energy.energy`)."""
+
+    state: _State
+    pull: Array
 
 
 @dataclass(frozen=True)
@@ -306,17 +319,57 @@ class _Energy:
     (:func:`energy_terms`), the ends on the axis at that separation (the stretch), each
     ribbon no longer than its chord allows and the upper half above the axis (it cannot
     pass through its mirror image, the lower half). Both minimizers take it: SLSQP through
-    its functions, :func:`kiri_inverse.core.sqp.minimize` as a problem."""
+    its functions, :func:`kiri_inverse.core.sqp.minimize` as a problem, each of whose
+    points (:meth:`at`) makes the chain's state once (its nodes, the ribbons' chords and
+    moduli) for the energy, the constraints and the Hessian there."""
 
     chain: _Chain
     boundary_stiffness: float
     ribbon_stiffness: float
     lateral: float
-    target: float
+    target: float = 0.0  # no part of the energy: only of the constraints
 
-    @property
-    def stiffness(self) -> tuple[float, float, float]:
-        return self.boundary_stiffness, self.ribbon_stiffness, self.lateral
+    @cached_property
+    def caps(self) -> Array:
+        """Each joint's cap on its moment (``N + 1``, the ends included)."""
+        return self.lateral / self.chain.unbraced
+
+    def energy(self, state: _State) -> tuple[float, Array, Array]:
+        """The energy at ``state``, its gradient, and the ribbons' pull on each segment's rise
+        (``dU/dchord`` of each ribbon, summed over the ribbons whose chord the rise makes)."""
+        chain = self.chain
+        joint, moment = _joint_energy(chain.turn(state.phi), self.boundary_stiffness, chain.joints, self.caps)
+        moment *= chain.counts
+        grad = np.zeros_like(state.phi)
+        grad[1:] += moment[1:-1]  # an inner joint turns with the segment after it, against the one before
+        grad[:-1] -= moment[1:-1]
+        grad[[0, -1]] += 2.0 * moment[[0, -1]]  # an end turns twice its segment's turn
+        energy, d_chord = _ribbon_energy(state.chord, chain.lengths, self.ribbon_stiffness, state.k)
+        pull = 2.0 * (d_chord @ chain.holds)  # the chord is twice the height
+        grad += pull * state.run
+        return float(chain.counts @ joint + energy.sum()), grad, pull
+
+    def terms(self, phi: Array) -> tuple[float, Array]:
+        """The energy at ``phi`` and its gradient."""
+        return self.energy(self.chain.state(phi))[:2]
+
+    def energy_hessian(self, state: _State, pull: Array) -> Array:
+        """The energy's Hessian at ``state`` (``pull`` as :meth:`energy` gives it)."""
+        chain = self.chain
+        turning = chain.counts * _joint_stiffness(chain.turn(state.phi), self.boundary_stiffness, chain.joints,
+                                                  self.caps)
+        jacobian = chain.holds * state.run  # d height / d phi of each attachment
+        stiffness = 4.0 * _ribbon_stiffness(state.chord, chain.lengths, self.ribbon_stiffness, state.k)
+        hessian = (jacobian.T * stiffness) @ jacobian
+        diagonal = -pull * state.rise
+        diagonal[1:] += turning[1:-1]
+        diagonal[:-1] += turning[1:-1]
+        diagonal[[0, -1]] += 4.0 * turning[[0, -1]]
+        n = len(state.phi)
+        hessian.flat[:: n + 1] += diagonal  # the diagonal, and the joints' off it
+        hessian.flat[1 :: n + 1] -= turning[1:-1]
+        hessian.flat[n :: n + 1] -= turning[1:-1]
+        return hessian
 
     def stretch(self, phi: Array, nodes: Array | None = None) -> Array:
         end = (self.chain.nodes(phi) if nodes is None else nodes)[-1]
@@ -332,11 +385,14 @@ class _Energy:
     def slack_jacobian(self, phi: Array) -> Array:
         return self.chain.slack_rows * (self.chain.steps * np.cos(phi))[None, :]
 
-    def at(self, phi: Array) -> sqp.Point:
-        energy, gradient = energy_terms(phi, self.chain, *self.stiffness)
-        nodes = self.chain.nodes(phi)  # once for both sets of constraints
-        return sqp.Point(energy, gradient, self.stretch(phi, nodes), self.stretch_jacobian(phi),
-                         self.slack(phi, nodes), self.slack_jacobian(phi))
+    def at(self, phi: Array) -> _Point:
+        state = self.chain.state(phi)
+        energy, gradient, pull = self.energy(state)
+        end = state.nodes[-1]
+        heights = state.nodes[:, 1]
+        return _Point(energy, gradient, np.array([end[0] - self.target, end[1]]), np.vstack([-state.rise, state.run]),
+                      np.concatenate([self.chain.lengths - state.chord, heights[1:-1]]),
+                      self.chain.slack_rows * state.run, state, pull)
 
     def guards(self, phi: Array) -> tuple[Array, Array]:
         """Newton's step keeps each capped joint past its bend (the moment's argument
@@ -346,20 +402,20 @@ class _Energy:
         (:mod:`kiri_inverse.core.sqp`'s guards)."""
         chain = self.chain
         rows = chain.turning
-        turn = rows @ (phi - chain.phi0)
+        turn = chain.turn(phi)
         per_turn = self.boundary_stiffness / (chain.joints * self.lateral / chain.unbraced)  # 0 where uncapped
         argument = per_turn * turn
         past = np.abs(argument) > BEND
         side = np.sign(argument[past])
         return side * argument[past] - BACK_TO, (side * per_turn[past])[:, None] * rows[past]
 
-    def hessian(self, phi: Array, point: sqp.Point, y: Array, z: Array) -> Array:
+    def hessian(self, phi: Array, point: _Point, y: Array, z: Array) -> Array:
         # The constraints are sums of the segments' steps cos phi or steps sin phi: their
         # second derivatives are diagonal.
         ribbons = len(self.chain.lengths)
         sine = y[1] - 2.0 * (z[:ribbons] @ self.chain.holds) + z[ribbons:] @ self.chain.above
-        hessian = energy_hessian(phi, self.chain, *self.stiffness)
-        hessian.flat[:: len(phi) + 1] += self.chain.steps * (y[0] * np.cos(phi) + sine * np.sin(phi))
+        hessian = self.energy_hessian(point.state, point.pull)
+        hessian.flat[:: len(phi) + 1] += y[0] * point.state.run + sine * point.state.rise
         return hessian
 
 
@@ -456,8 +512,8 @@ def solve(
     t = stock.thickness
     boundary_stiffness = young * t * boundary_width**3 / 12.0
     ribbon_stiffness = young * ribbon_width * t**3 / 12.0
-    stiffness = (boundary_stiffness, ribbon_stiffness, cap * lateral_stiffness(stock, boundary_width))
-    problem = _Energy(chain, *stiffness, target)
+    lateral = cap * lateral_stiffness(stock, boundary_width)
+    problem = _Energy(chain, boundary_stiffness, ribbon_stiffness, lateral, target)
 
     def affine_start() -> Array:
         """The affine model's boundary (as long as the chain), cut again into the chain's
@@ -470,10 +526,10 @@ def solve(
         return np.arctan2(*np.diff(resampled, axis=0)[:, ::-1].T)
 
     def run(guess: Array):  # noqa: ANN202 - scipy's OptimizeResult
-        scale = max(abs(energy_terms(guess, chain, *stiffness)[0]), 1e-9)
+        scale = max(abs(problem.terms(guess)[0]), 1e-9)
         with one_blas_thread():  # SLSQP's small dense calls
             return minimize(
-                lambda phi: tuple(np.divide(v, scale) for v in energy_terms(phi, chain, *stiffness)),
+                lambda phi: tuple(np.divide(v, scale) for v in problem.terms(phi)),
                 guess,
                 jac=True,
                 method="SLSQP",
@@ -487,7 +543,7 @@ def solve(
     def violation(phi: Array) -> float:
         return float(max(np.abs(problem.stretch(phi)).max(), max(0.0, -problem.slack(phi).min())))
 
-    phi = _newton(chain, stiffness, target, affine_start() if start is None else start) if solver == "newton" else None
+    phi = _newton(problem, affine_start() if start is None else start) if solver == "newton" else None
     minimizer = "slsqp" if phi is None else "newton"
     if phi is None:
         result = run(affine_start() if start is None else start)
@@ -497,14 +553,14 @@ def solve(
             # converged one, then the lower energy).
             other = run(affine_start())
             result = min((result, other), key=lambda r: (violation(r.x) > 1e-6 or _crossed(chain, r.x),
-                                                         not r.success, energy_terms(r.x, chain, *stiffness)[0]))
+                                                         not r.success, problem.terms(r.x)[0]))
         phi = result.x
         if not result.success and violation(phi) > 1e-6:
             raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
         if _crossed(chain, phi):
             raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
     error = violation(phi)
-    energy, gradient = energy_terms(phi, chain, *stiffness)
+    energy, gradient = problem.terms(phi)
     # The reaction between the clamps, dU/d(separation), is the stretch constraint's
     # multiplier: at the minimum the energy's gradient is a combination of the gradients of
     # the constraints that hold (the stretch, the taut ribbons, nodes on the axis).
@@ -521,17 +577,16 @@ def _crossed(chain: _Chain, phi: Array) -> bool:
     each other); no sheet takes either."""
     from shapely.geometry import LineString
 
-    turn = np.concatenate([np.diff(phi) - np.diff(chain.phi0), 2.0 * (phi - chain.phi0)[[0, -1]]])
-    return bool(np.abs(turn).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
+    return bool(np.abs(chain.turn(phi)).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
 
 
-def _newton(chain: _Chain, stiffness: tuple[float, float, float], target: float, start: Array) -> Array | None:
-    """The chain's directions with its ends ``target`` apart by Newton's method from
-    ``start`` (:func:`kiri_inverse.core.sqp.minimize`), or None where it does not converge
-    within :data:`NEWTON_ITERATIONS` or ends turned past pi at a joint or crossing itself."""
+def _newton(problem: _Energy, start: Array) -> Array | None:
+    """The chain's directions minimizing ``problem`` by Newton's method from ``start``
+    (:func:`kiri_inverse.core.sqp.minimize`), or None where it does not converge within
+    :data:`NEWTON_ITERATIONS` or ends turned past pi at a joint or crossing itself."""
     with one_blas_thread():  # small dense factorizations
-        found = sqp.minimize(_Energy(chain, *stiffness, target), np.asarray(start, dtype=float), NEWTON_ITERATIONS)
-    return found.x if found.success and not _crossed(chain, found.x) else None
+        found = sqp.minimize(problem, np.asarray(start, dtype=float), NEWTON_ITERATIONS)
+    return found.x if found.success and not _crossed(problem.chain, found.x) else None
 
 
 def lateral_stiffness(stock: Material, width: float) -> float:
