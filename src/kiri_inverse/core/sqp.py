@@ -283,16 +283,16 @@ def _factorized(hessian: Array, size: float, gradient: Array, a: Array, c: Array
     ``rho A'c``, and the ``delta`` that made it positive definite (raised from the one
     given, 1e-10 of the Hessian's largest entry first, ten times a try)."""
     rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
-    diagonal = np.diag_indices(len(gradient))
+    diagonal = out.reshape(-1, order="F")[:: len(gradient) + 1]  # a view of its diagonal
     while True:
         # The upper triangle of W + rho A'A, which is all the factorization reads, made in place.
         np.copyto(out, hessian)
         _syrk(rho, a, beta=1.0, c=out, trans=1, lower=0, overwrite_c=1)
-        out[diagonal] += delta + levenberg * size
+        diagonal += delta + levenberg * size
         factor, info = _potrf(out, lower=False, overwrite_a=True, clean=False)
         if info == 0:
             return factor, gradient + rho * (c @ a), delta
-        delta = max(1e-10 * size, 10.0 * delta)
+        delta = max(1e-4 * size, 10.0 * delta)
 
 
 def _error(point: Point, y: Array, z: Array, scale: float) -> float:
