@@ -281,7 +281,9 @@ def _factorized(hessian: Array, size: float, gradient: Array, a: Array, c: Array
     """The Cholesky factor ``R`` (upper, in ``out``: Fortran's order, the Hessian's shape)
     of ``W + rho A'A + (delta + levenberg size) I``, the model's gradient with its
     ``rho A'c``, and the ``delta`` that made it positive definite (raised from the one
-    given, 1e-10 of the Hessian's largest entry first, ten times a try)."""
+    given ten times a try, from 1e-4 of the Hessian's largest entry: IPOPT's first trial
+    shift; from 1e-10, a cold solve of the mechanics chain tried nine shifts that failed
+    before one of 1e-3 or 1e-2 held)."""
     rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
     diagonal = out.reshape(-1, order="F")[:: len(gradient) + 1]  # a view of its diagonal
     while True:
