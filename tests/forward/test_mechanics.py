@@ -68,6 +68,31 @@ def test_hessian_matches_finite_differences_of_the_gradient(circle):
         assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
 
 
+def test_the_newton_steps_hessian_is_the_lagrangians_at_the_points_own_state(circle):
+    # Catches a Hessian made from another point's state than the one it is asked at (each
+    # point carries the chain's state for it), or the constraints' curvature with the
+    # segments' runs and rises swapped.
+    from kiri_inverse.forward.mechanics import _Energy
+
+    chain = centred_chain(circle)
+    problem = _Energy(chain, *STIFF, LATERAL, target=1.2 * float(np.ptp(chain.flat[:, 0])))
+    rng = np.random.default_rng(3)
+    phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
+    point = problem.at(phi)
+    y, z = rng.normal(size=2), rng.uniform(0.0, 1.0, len(point.inequalities))
+
+    def lagrangian_gradient(p):
+        at = problem.at(p)
+        return at.gradient - at.equality_jacobian.T @ y - at.inequality_jacobian.T @ z
+
+    h = 1e-6
+    numeric = np.column_stack([(lagrangian_gradient(phi + h * e) - lagrangian_gradient(phi - h * e)) / (2 * h)
+                               for e in np.eye(len(phi))])
+    analytic = problem.hessian(phi, point, y, z)
+    assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+    assert not np.allclose(problem.hessian(phi, problem.at(chain.phi0), y, z), analytic, rtol=1e-3)
+
+
 @pytest.mark.parametrize(("outline", "eps", "width"), [
     ("circle:60", 0.3, 1.5),
     ("rectangle:60x60", 0.5, 1.5),
