@@ -75,7 +75,8 @@ class Problem(Protocol):
 
     def hessian(self, x: Array, point: Point, y: Array, z: Array) -> Array:
         """The Lagrangian's Hessian at ``x`` for the multipliers ``y`` (equalities) and
-        ``z`` (every inequality; 0 off the working set)."""
+        ``z`` (every inequality; 0 off the working set); ``point`` is what ``at(x)``
+        returned (a problem may carry in it what its Hessian shares with it)."""
         ...
 
 
