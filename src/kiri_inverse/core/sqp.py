@@ -50,7 +50,7 @@ from scipy.linalg.lapack import dgesv as _gesv
 from scipy.linalg.lapack import dpotrf as _potrf
 from scipy.linalg.lapack import dtrtrs as _trtrs
 
-__all__ = ["Point", "Problem", "Solution", "minimize"]
+__all__ = ["Point", "Problem", "Solution", "infeasibility", "minimize"]
 
 Array = npt.NDArray[np.float64]
 
@@ -121,15 +121,15 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
         dx, y_new, z_new, working, guarded = _step(problem, x, point, guards(x), y, z, working, levenberg,
                                                    feasibility, scale, buffers)
         error = _error(point, y_new, z_new, scale)
-        if not guarded and error <= tolerance and _infeasibility(point) <= feasibility:
+        if not guarded and error <= tolerance and infeasibility(point) <= feasibility:
             return Solution(x, y_new, z_new, True, iteration, error)
         penalty = max(penalty, 1.1 * float(np.abs(np.concatenate([y_new, z_new])).max(initial=0.0)))
-        here = point.value + penalty * _infeasibility(point, total=True)
+        here = point.value + penalty * infeasibility(point, total=True)
         # The merit's fall the model predicts: the l1 merit's slope along the step, which the
         # step's model halves for the energy's part (a Newton step on a quadratic).
-        predicted = penalty * _infeasibility(point, total=True) - 0.5 * float(point.gradient @ dx)
+        predicted = penalty * infeasibility(point, total=True) - 0.5 * float(point.gradient @ dx)
         trial = problem.at(x + dx)
-        fall = here - (trial.value + penalty * _infeasibility(trial, total=True))
+        fall = here - (trial.value + penalty * infeasibility(trial, total=True))
         if not _enough(fall, predicted, here):
             dx, trial, fall = _corrected(problem, x, dx, point, trial, fall, working, penalty, here)
         if not _enough(fall, predicted, here):
@@ -141,7 +141,9 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
         elif ratio < 0.1:
             levenberg = 2.0 * levenberg
         x, point, y, z = x + dx, trial, y_new, z_new
-        working = np.union1d(working, np.flatnonzero(point.inequalities <= feasibility))
+        held = point.inequalities <= feasibility  # those holding with equality, and the working set
+        held[working] = True
+        working = np.flatnonzero(held)
     return Solution(x, y, z, False, iterations, error)
 
 
@@ -165,7 +167,7 @@ def _corrected(problem: Problem, x: Array, dx: Array, point: Point, trial: Point
         return dx, trial, fall
     step = dx - jacobian.T @ np.linalg.lstsq(jacobian @ jacobian.T, off, rcond=None)[0]
     other = problem.at(x + step)
-    other_fall = here - (other.value + penalty * _infeasibility(other, total=True))
+    other_fall = here - (other.value + penalty * infeasibility(other, total=True))
     return (step, other, other_fall) if np.isfinite(other_fall) and other_fall > fall else (dx, trial, fall)
 
 
@@ -304,7 +306,7 @@ def _error(point: Point, y: Array, z: Array, scale: float) -> float:
     return float(np.abs(residual).max(initial=0.0)) / scale
 
 
-def _infeasibility(point: Point, total: bool = False) -> float:
+def infeasibility(point: Point, total: bool = False) -> float:
     """How far the constraints are from holding: the largest violation, or their sum."""
     violations = np.concatenate([np.abs(point.equalities), np.maximum(-point.inequalities, 0.0)])
     return float(violations.sum() if total else violations.max(initial=0.0))

@@ -541,7 +541,7 @@ def solve(
             )
 
     def violation(phi: Array) -> float:
-        return float(max(np.abs(problem.stretch(phi)).max(), max(0.0, -problem.slack(phi).min())))
+        return sqp.infeasibility(problem.at(phi))
 
     phi = _newton(problem, affine_start() if start is None else start) if solver == "newton" else None
     minimizer = "slsqp" if phi is None else "newton"
@@ -559,15 +559,15 @@ def solve(
             raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
         if _crossed(chain, phi):
             raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
-    error = violation(phi)
-    energy, gradient = problem.terms(phi)
+    found = problem.at(phi)
+    error = sqp.infeasibility(found)
     # The reaction between the clamps, dU/d(separation), is the stretch constraint's
     # multiplier: at the minimum the energy's gradient is a combination of the gradients of
     # the constraints that hold (the stretch, the taut ribbons, nodes on the axis).
-    holding = np.vstack([problem.stretch_jacobian(phi), problem.slack_jacobian(phi)[problem.slack(phi) < 1e-7]])
-    multipliers = np.linalg.lstsq(holding.T, gradient, rcond=None)[0]
-    return dataclasses.replace(_surface(chain, phi, eps, energy, error, loop, samples, force=float(multipliers[0])),
-                               minimizer=minimizer)
+    holding = np.vstack([found.equality_jacobian, found.inequality_jacobian[found.inequalities < 1e-7]])
+    multipliers = np.linalg.lstsq(holding.T, found.gradient, rcond=None)[0]
+    return dataclasses.replace(_surface(chain, phi, eps, found.value, error, loop, samples,
+                                        force=float(multipliers[0])), minimizer=minimizer)
 
 
 def _crossed(chain: _Chain, phi: Array) -> bool:
