@@ -88,8 +88,9 @@ def test_the_newton_steps_hessian_is_the_lagrangians_at_the_points_own_state(cir
     h = 1e-6
     numeric = np.column_stack([(lagrangian_gradient(phi + h * e) - lagrangian_gradient(phi - h * e)) / (2 * h)
                                for e in np.eye(len(phi))])
-    analytic = problem.hessian(phi, point, y, z)
-    assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+    analytic = problem.hessian(phi, point, y, z)  # its upper triangle (zeros below), in Fortran's order
+    assert analytic.flags.f_contiguous
+    assert np.abs(np.triu(numeric) - analytic).max() < 1e-5 * np.abs(analytic).max()
     assert not np.allclose(problem.hessian(phi, problem.at(chain.phi0), y, z), analytic, rtol=1e-3)
 
 

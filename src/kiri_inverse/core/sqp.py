@@ -76,7 +76,9 @@ class Problem(Protocol):
     def hessian(self, x: Array, point: Point, y: Array, z: Array) -> Array:
         """The Lagrangian's Hessian at ``x`` for the multipliers ``y`` (equalities) and
         ``z`` (every inequality; 0 off the working set); ``point`` is what ``at(x)``
-        returned (a problem may carry in it what its Hessian shares with it)."""
+        returned (a problem may carry in it what its Hessian shares with it). Only its
+        upper triangle is read: a matrix in Fortran's order may hold that alone (zeros
+        below it); one in C's order must be whole (it is read as its transpose)."""
         ...
 
 
@@ -215,8 +217,10 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
     the Schur complement alone (``K`` is positive definite already, so it stays so on the
     smaller tangent space, and ``rho A'A`` vanishes on the constraints, whichever rows it
     holds: the step is the same)."""
-    # Symmetric: its transpose is the same matrix in Fortran's order, which LAPACK takes.
-    hessian = np.asfortranarray(problem.hessian(x, point, y, z).T)
+    # LAPACK takes Fortran's order and reads the upper triangle; a symmetric matrix in C's
+    # order is its own transpose.
+    hessian = problem.hessian(x, point, y, z)
+    hessian = hessian if hessian.flags.f_contiguous else np.asfortranarray(hessian.T)
     size = max(float(np.abs(hessian).max(initial=0.0)), 1e-300)
     m_eq, m = len(point.equalities), len(point.inequalities)
     # Every row, the equalities first.

@@ -47,6 +47,7 @@ from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
+from scipy.linalg.blas import dsyrk as _syrk
 from scipy.optimize import minimize
 
 from ..core.elastica import energy_and_force, moduli_from_chord_ratios, rise
@@ -301,7 +302,8 @@ def energy_hessian(
     (tridiagonal) and the ribbons' through their chords."""
     problem = _Energy(chain, boundary_stiffness, ribbon_stiffness, lateral)
     state = chain.state(phi)
-    return problem.energy_hessian(state, problem.energy(state)[2])
+    upper = problem.energy_hessian(state, problem.energy(state)[2])
+    return upper + np.triu(upper, 1).T
 
 
 @dataclass(frozen=True)
@@ -354,21 +356,22 @@ class _Energy:
         return self.energy(self.chain.state(phi))[:2]
 
     def energy_hessian(self, state: _State, pull: Array) -> Array:
-        """The energy's Hessian at ``state`` (``pull`` as :meth:`energy` gives it)."""
+        """The energy's Hessian at ``state`` (``pull`` as :meth:`energy` gives it): its upper
+        triangle, in Fortran's order (zeros below), which is all the factorization reads."""
         chain = self.chain
         turning = chain.counts * _joint_stiffness(chain.turn(state.phi), self.boundary_stiffness, chain.joints,
                                                   self.caps)
-        jacobian = chain.holds * state.run  # d height / d phi of each attachment
         stiffness = 4.0 * _ribbon_stiffness(state.chord, chain.lengths, self.ribbon_stiffness, state.k)
-        hessian = (jacobian.T * stiffness) @ jacobian
+        # The ribbons' J' D J (J the attachments' d height / d phi), D >= 0: BLAS's syrk of D^1/2 J.
+        hessian = _syrk(1.0, np.sqrt(stiffness)[:, None] * (chain.holds * state.run), trans=1, lower=0)
         diagonal = -pull * state.rise
         diagonal[1:] += turning[1:-1]
         diagonal[:-1] += turning[1:-1]
         diagonal[[0, -1]] += 4.0 * turning[[0, -1]]
         n = len(state.phi)
-        hessian.flat[:: n + 1] += diagonal  # the diagonal, and the joints' off it
-        hessian.flat[1 :: n + 1] -= turning[1:-1]
-        hessian.flat[n :: n + 1] -= turning[1:-1]
+        entries = hessian.reshape(-1, order="F")  # a view: entry (i, j) at i + j n
+        entries[:: n + 1] += diagonal  # the diagonal, and the joints' above it
+        entries[n :: n + 1] -= turning[1:-1]
         return hessian
 
     def stretch(self, phi: Array, nodes: Array | None = None) -> Array:
@@ -414,8 +417,8 @@ class _Energy:
         # second derivatives are diagonal.
         ribbons = len(self.chain.lengths)
         sine = y[1] - 2.0 * (z[:ribbons] @ self.chain.holds) + z[ribbons:] @ self.chain.above
-        hessian = self.energy_hessian(point.state, point.pull)
-        hessian.flat[:: len(phi) + 1] += y[0] * point.state.run + sine * point.state.rise
+        hessian = self.energy_hessian(point.state, point.pull)  # the upper triangle, in Fortran's order
+        hessian.reshape(-1, order="F")[:: len(phi) + 1] += y[0] * point.state.run + sine * point.state.rise
         return hessian
 
 
