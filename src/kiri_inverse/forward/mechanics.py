@@ -152,8 +152,12 @@ class _Chain:
     def state(self, phi: Array) -> _State:
         run, rise = self.steps * np.cos(phi), self.steps * np.sin(phi)
         nodes = self._nodes(run, rise)
-        chord = 2.0 * self.attachments(nodes[:, 1])
+        chord = self.chords(nodes)
         return _State(phi, run, rise, nodes, chord, moduli_from_chord_ratios(chord / self.lengths))
+
+    def chords(self, nodes: Array) -> Array:
+        """The ribbons' chords where the chain's nodes are ``nodes``: twice their ends' heights."""
+        return 2.0 * self.attachments(nodes[:, 1])
 
     @cached_property
     def joints(self) -> Array:
@@ -374,28 +378,40 @@ class _Energy:
         entries[n :: n + 1] -= turning[1:-1]
         return hessian
 
-    def stretch(self, phi: Array, nodes: Array | None = None) -> Array:
-        end = (self.chain.nodes(phi) if nodes is None else nodes)[-1]
-        return np.array([end[0] - self.target, end[1]])
+    def _stretch(self, nodes: Array) -> Array:
+        """The right end's offset from where it is pulled to."""
+        return np.array([nodes[-1, 0] - self.target, nodes[-1, 1]])
+
+    @staticmethod
+    def _stretch_jacobian(run: Array, rise: Array) -> Array:
+        return np.vstack([-rise, run])
+
+    def _slack(self, nodes: Array, chords: Array) -> Array:
+        """Each ribbon's length less its chord, and the inner nodes' heights."""
+        return np.concatenate([self.chain.lengths - chords, nodes[1:-1, 1]])
+
+    def _slack_jacobian(self, run: Array) -> Array:
+        return self.chain.slack_rows * run
+
+    # SLSQP's functions of the directions, each making only what it needs.
+    def stretch(self, phi: Array) -> Array:
+        return self._stretch(self.chain.nodes(phi))
 
     def stretch_jacobian(self, phi: Array) -> Array:
-        return self.chain.steps * np.vstack([-np.sin(phi), np.cos(phi)])
+        return self._stretch_jacobian(self.chain.steps * np.cos(phi), self.chain.steps * np.sin(phi))
 
-    def slack(self, phi: Array, nodes: Array | None = None) -> Array:
-        heights = (self.chain.nodes(phi) if nodes is None else nodes)[:, 1]
-        return np.concatenate([self.chain.lengths - 2.0 * self.chain.attachments(heights), heights[1:-1]])
+    def slack(self, phi: Array) -> Array:
+        nodes = self.chain.nodes(phi)
+        return self._slack(nodes, self.chain.chords(nodes))
 
     def slack_jacobian(self, phi: Array) -> Array:
-        return self.chain.slack_rows * (self.chain.steps * np.cos(phi))[None, :]
+        return self._slack_jacobian(self.chain.steps * np.cos(phi))
 
     def at(self, phi: Array) -> _Point:
         state = self.chain.state(phi)
         energy, gradient, pull = self.energy(state)
-        end = state.nodes[-1]
-        heights = state.nodes[:, 1]
-        return _Point(energy, gradient, np.array([end[0] - self.target, end[1]]), np.vstack([-state.rise, state.run]),
-                      np.concatenate([self.chain.lengths - state.chord, heights[1:-1]]),
-                      self.chain.slack_rows * state.run, state, pull)
+        return _Point(energy, gradient, self._stretch(state.nodes), self._stretch_jacobian(state.run, state.rise),
+                      self._slack(state.nodes, state.chord), self._slack_jacobian(state.run), state, pull)
 
     def guards(self, phi: Array) -> tuple[Array, Array]:
         """Newton's step keeps each capped joint past its bend (the moment's argument
