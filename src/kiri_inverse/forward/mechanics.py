@@ -252,8 +252,7 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     # that the flat sheet itself meets the chain's constraints.
     chain = _Chain(flat=flat - flat[0], steps=steps, phi0=phi0, node=node, weight=weight,
                    lengths=widths(loop, stations), stations=np.asarray(stations, dtype=float), unbraced=unbraced)
-    rest = chain.attachments(flat[:, 1])
-    return dataclasses.replace(chain, lengths=np.maximum(chain.lengths, 2.0 * rest))
+    return dataclasses.replace(chain, lengths=np.maximum(chain.lengths, chain.chords(flat)))
 
 
 def _capped(elastic: Array, cap: Array) -> tuple[Array, Array, Array]:
