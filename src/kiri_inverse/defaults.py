@@ -17,6 +17,8 @@ __all__ = [
     "FIT_SAMPLES",
     "FLAT_RISE",
     "FLAT_TOLERANCE",
+    "FORK_FACES",
+    "FORK_PIECES",
     "GEODESIC_BAND",
     "KERF",
     "LARGE_TARGET",
@@ -27,10 +29,10 @@ __all__ = [
     "MAX_STRAIN",
     "MAX_SWEEP_POINTS",
     "MERGE_TOLERANCE",
-    "MIN_STRAIN",
     "METHODS",
     "MIN_CUT",
     "MIN_FEATURE",
+    "MIN_STRAIN",
     "MODELS",
     "PAPER",
     "PAPERS",
@@ -116,6 +118,11 @@ CHECK_SEED = 0
 #: Targets of more faces than this are loaded while a second thread imports what the later
 #: steps need (``inverse.design.warm_up``); smaller ones load too fast to hide the imports.
 WARM_UP_FACES = 300_000
+#: The check of a target of more faces than this builds the target's tree in forked child
+#: processes (``forward.distance.ForkedSurface``), one a CPU but at most ``FORK_PIECES``,
+#: not on a second thread (unless the design searches: see ``inverse.design``).
+FORK_FACES = 100_000
+FORK_PIECES = 4
 #: The tuned design (``method="tuned"``): how many hat functions shape the ribbons' length
 #: factor, how many solves of the mechanics model its Nelder-Mead searches may make
 #: together, with how many chain segments and SLSQP iterations, their first step in each

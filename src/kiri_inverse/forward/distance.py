@@ -5,11 +5,15 @@ surface to the other surface (predicted -> target and target -> predicted), plus
 the predicted backbone (the ribbons' midpoints) against the target's section
 y = 0. Each distance to a surface is the exact distance to its nearest point, found
 through a bounding-box tree over the triangles (libigl's ``AABB``), so the check
-stays fast on large meshes.
+stays fast on large meshes. A large target's tree may be built and queried in a forked
+child process on a CPU of its own (:class:`ForkedSurface`): libigl holds the GIL while it
+builds the tree, so a thread that builds it holds the main thread up for as long.
 """
 
 from __future__ import annotations
 
+import functools
+import time
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -17,7 +21,7 @@ import numpy.typing as npt
 
 from ..core.geometry import point_polyline_distance, sample_surface
 
-__all__ = ["Distances", "Surface", "compare", "surface_distance"]
+__all__ = ["Distances", "ForkedSurface", "Surface", "compare", "surface_distance"]
 
 Array = npt.NDArray[np.float64]
 
@@ -62,7 +66,8 @@ class Surface:
 
     Preparing the target's takes most of the check's time on a large target and needs
     only the target: :func:`kiri_inverse.design` starts it on its helper thread while the
-    geodesic is traced (the sampling overlaps; the tree's build holds the GIL).
+    geodesic is traced (the sampling overlaps; the tree's build holds the GIL), or, on a
+    large target, as a :class:`ForkedSurface`.
     """
 
     def __init__(self, vertices: Array, faces: npt.NDArray[np.intp], samples: int = 0, seed: int = 0) -> None:
@@ -71,7 +76,7 @@ class Surface:
         self._vertices = np.ascontiguousarray(vertices, dtype=np.float64)
         self._faces = np.ascontiguousarray(faces, dtype=np.int64)
         self.triangles = np.take(self._vertices, self._faces, axis=0)
-        self.samples = sample_surface(self.triangles, samples, seed) if samples else np.empty((0, 3))
+        self.samples = _samples(self.triangles, samples, seed)
         self._tree = igl.AABB()
         self._tree.init(self._vertices, self._faces)
 
@@ -80,6 +85,83 @@ class Surface:
         points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
         squared, _, _ = self._tree.squared_distance(self._vertices, self._faces, points)
         return np.sqrt(np.maximum(squared, 0.0))
+
+
+class ForkedSurface:
+    """A :class:`Surface` whose tree is built and queried in forked child processes
+    (:mod:`kiri_inverse.core.forked`), each over one of ``pieces`` runs of its triangles,
+    while this process goes on: the same samples (made here) and the same distances (the
+    nearest of the pieces'). libigl holds the GIL while it builds a tree (1.3-1.8 s for
+    10^6 triangles here), so a thread that builds it holds the main thread up as long,
+    and two pieces on two CPUs are built in about two thirds of the time one takes. The
+    caller checks :func:`kiri_inverse.core.forked.available` first and :meth:`close` s it
+    when done; should a child end without an answer, the whole tree is built here instead.
+    """
+
+    def __init__(self, vertices: Array, faces: npt.NDArray[np.intp], samples: int = 0, seed: int = 0,
+                 pieces: int = 2) -> None:
+        from ..core.forked import Forked
+
+        self._vertices = np.ascontiguousarray(vertices, dtype=np.float64)
+        self._faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self._children = [Forked(functools.partial(_serve, self._vertices, piece))
+                          for piece in np.array_split(self._faces, pieces)]
+        self._built: dict[int, float] = {}  # each child's seconds to build its tree, once said
+        self._here: Surface | None = None  # the whole surface, should a child fail
+        self.samples = _samples(np.take(self._vertices, self._faces, axis=0), samples, seed)
+
+    @property
+    def seconds(self) -> float:
+        """How long the slowest piece's tree took to build (known once a distance is asked for)."""
+        return max(self._built.values(), default=0.0)
+
+    def distance(self, points: Array) -> Array:
+        """:meth:`Surface.distance`, answered by the children."""
+        points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 3)
+        if self._here is None:
+            for child in self._children:
+                child.send(points)
+            answers = [self._answer(n) for n in range(len(self._children))]
+            if all(answer is not None for answer in answers):
+                return np.minimum.reduce(answers)
+            start = time.perf_counter()
+            self._here = Surface(self._vertices, self._faces)
+            self._built = {0: time.perf_counter() - start}
+        return self._here.distance(points)
+
+    def _answer(self, n: int) -> Array | None:
+        """Child ``n``'s next answer (after the time its build took, its first message); None
+        where it has ended without one."""
+        messages: list = []
+        while len(messages) < (1 if n in self._built else 2):
+            more = self._children[n].receive(timeout=None)
+            if not more:
+                return None
+            messages += more
+        if n not in self._built:
+            self._built[n] = messages.pop(0)
+        return messages[0]
+
+    def close(self) -> None:
+        """End the children."""
+        for child in self._children:
+            child.close()
+
+
+def _samples(triangles: Array, samples: int, seed: int) -> Array:
+    """``samples`` points spread on ``triangles`` by area (``seed``)."""
+    return sample_surface(triangles, samples, seed) if samples else np.empty((0, 3))
+
+
+def _serve(vertices: Array, faces: npt.NDArray[np.intp], pipe) -> None:
+    """A :class:`ForkedSurface`'s child (``pipe`` its end of the pipe): build the tree of
+    ``faces``, say how long it took, then answer each array of points sent with their
+    distances to those triangles."""
+    start = time.perf_counter()
+    surface = Surface(vertices, faces)
+    pipe.send(time.perf_counter() - start)
+    while True:
+        pipe.send(surface.distance(pipe.recv()))
 
 
 def surface_distance(points: Array, vertices: Array, faces: npt.NDArray[np.intp]) -> Array:

@@ -22,7 +22,7 @@ import os
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
-from contextlib import contextmanager
+from contextlib import ExitStack, closing, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..core import forked
 from ..core.elastica import ElasticaFit, fit_elastica
 from ..core.geometry import widths
 from ..defaults import (
@@ -37,6 +38,8 @@ from ..defaults import (
     CHECK_SAMPLES,
     CHECK_SEED,
     DXF_VERSION,
+    FORK_FACES,
+    FORK_PIECES,
     LARGE_TARGET,
     MAX_STRAIN,
     METHODS,
@@ -57,7 +60,7 @@ from ..fabrication.ribbons import Ribbons
 from ..fabrication.rules import Rules, check_rules, check_sizes, fits_bed
 from ..fabrication.sheet import Extras, Sheet, make_sheet
 from ..forward.affine import Predicted
-from ..forward.distance import Distances, Surface, compare, surface_distance
+from ..forward.distance import Distances, ForkedSurface, Surface, compare, surface_distance
 from ..forward.models import predict
 from ..mesh.load import Mesh, load_mesh, mesh_from_arrays
 from ..mesh.orient import Target, orient
@@ -358,12 +361,12 @@ def design(
     clock = _Clock(progress)
     # One helper thread: it imports the packages the later steps need while a large target
     # loads (numpy lets go of the GIL), then makes the target's half of the check ready
-    # while the geodesic is traced (its sampling overlaps; the tree's build holds the GIL).
+    # while the geodesic is traced (its sampling overlaps; the tree's build holds the GIL,
+    # so a large target's tree is built in child processes instead: _target_surface).
     size = None  # the target's largest extent as read, once loaded
     try:
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            if _face_count(target) > WARM_UP_FACES:
-                pool.submit(warm_up)
+        with ThreadPoolExecutor(max_workers=1) as pool, ExitStack() as children:
+            warmed = pool.submit(warm_up) if _face_count(target) > WARM_UP_FACES else None
             with clock("load"):
                 mesh = _as_mesh(target, units, scale, strict)
             size = float(np.ptp(mesh.vertices, axis=0).max())
@@ -379,8 +382,7 @@ def design(
             if not fits_bed(0.0, across, rules):  # the sheet is at least as wide as the target (eta_y >= 1)
                 raise DesignRuleError(f"design rules: the sheet will be at least {across:.1f} mm across (the target's "
                                       f"width), more than the {rules.bed[0]:g} x {rules.bed[1]:g} mm bed takes")
-            on_target = (clock.alongside(pool, "check_target", Surface, oriented.vertices, oriented.faces,
-                                         CHECK_SAMPLES, CHECK_SEED + 1) if check else None)
+            on_target = _target_surface(pool, clock, oriented, method, warmed, children) if check else None
             with clock("extract"):
                 curves = extract(oriented, station)
             with clock("fit"):
@@ -422,6 +424,29 @@ def design(
                   material=ribbons.material, strain=strain, rules=checked, predicted=predicted,
                   distances=distances, units=units, timings=clock.timings, method=method, model=model,
                   warnings=tuple(warnings))
+
+
+def _target_surface(pool: ThreadPoolExecutor, clock: _Clock, oriented: Target, method: str,
+                    warmed: Future[None] | None, children: ExitStack) -> Future[Surface | ForkedSurface]:
+    """The target made ready for the check (its samples and tree, timed as ``check_target``)
+    while the steps after it go on: on the ``pool``'s thread; or, for a target of more than
+    ``FORK_FACES`` faces checked by a design that does not search (the tuned one measures
+    its distances in this process), in forked child processes, one a CPU (at most
+    ``FORK_PIECES``; closed with ``children``), where libigl's build of the tree does not
+    hold this process's GIL. They are forked once the imports ``warmed`` are done (a child
+    forked while a thread imports a module could wait for that module's lock forever)."""
+    if method == "tuned" or len(oriented.faces) <= FORK_FACES or not forked.available():
+        return clock.alongside(pool, "check_target", Surface, oriented.vertices, oriented.faces, CHECK_SAMPLES,
+                               CHECK_SEED + 1)
+    if warmed is not None:
+        warmed.result()
+    surface = ForkedSurface(oriented.vertices, oriented.faces, CHECK_SAMPLES, CHECK_SEED + 1,
+                            pieces=min(forked.cpus(), FORK_PIECES))
+    children.enter_context(closing(surface))
+    clock.later("check_target", lambda: surface.seconds)
+    made: Future[ForkedSurface] = Future()
+    made.set_result(surface)
+    return made
 
 
 def _check_model(method: str, model: str | None, check: bool, tune_model: str = TUNE_MODELS[0]) -> str:
@@ -545,19 +570,30 @@ class _Clock:
     """Times the steps of a design, and tells ``progress`` when each starts."""
 
     def __init__(self, progress: Callable[..., None] | None) -> None:
-        self.timings: dict[str, float] = {}
+        self._timings: dict[str, float] = {}
+        self._later: dict[str, Callable[[], float]] = {}
         self.progress = progress
+
+    @property
+    def timings(self) -> dict[str, float]:
+        """Each step's seconds, by name, in the order the steps started."""
+        return {**self._timings, **{step: seconds() for step, seconds in self._later.items()}}
+
+    def later(self, step: str, seconds: Callable[[], float]) -> None:
+        """Time ``step``, done elsewhere, as ``seconds()`` says when the timings are read."""
+        self._timings[step] = 0.0  # its place among the steps
+        self._later[step] = seconds
 
     def alongside(self, pool: ThreadPoolExecutor, step: str, function: Callable[..., Any], *args: Any) -> Future[Any]:
         """Run ``function(*args)`` on the ``pool``'s thread, timed as ``step``."""
-        self.timings[step] = 0.0  # its place among the steps, whenever it ends
+        self._timings[step] = 0.0  # its place among the steps, whenever it ends
 
         def timed() -> Any:
             start = time.perf_counter()
             try:
                 return function(*args)
             finally:
-                self.timings[step] = time.perf_counter() - start
+                self._timings[step] = time.perf_counter() - start
 
         return pool.submit(timed)
 
@@ -569,4 +605,4 @@ class _Clock:
         try:
             yield
         finally:
-            self.timings[step] = time.perf_counter() - start
+            self._timings[step] = time.perf_counter() - start
