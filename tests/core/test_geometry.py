@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import trimesh
 from scipy.special import ellipe
 
 from kiri_inverse.core.geometry import (
     boundary_loops,
+    bounds,
     chords,
+    edge_topology,
     perimeter,
     perimeter_preserving_scale,
     signed_area,
@@ -85,3 +88,27 @@ def test_group_rows_regroups_only_the_rows_a_collision_touched(monkeypatch):
     np.testing.assert_array_equal(rows[first[group]], rows)
     assert len(first) == 4 == len(set(group.tolist())) and sorted(set(group.tolist())) == [0, 1, 2, 3]
     assert group[1] == group[4] != group[6] and group[0] == group[2] and group[3] == group[5]
+
+
+def test_edge_topology_of_a_closed_and_an_opened_sphere():
+    """A sphere's mesh has E = V + F - 2 edges, each held by two faces and run once each
+    way; one face turned over breaks that, and a face taken out leaves its three edges
+    held once. The edges are trimesh's own."""
+    sphere = trimesh.creation.icosphere(subdivisions=3)
+    faces = np.asarray(sphere.faces, dtype=np.intp)
+    topology = edge_topology(faces)
+    assert len(topology.edges) == len(sphere.vertices) + len(faces) - 2
+    assert (topology.counts == 2).all() and topology.consistent
+    expected = np.unique(np.sort(sphere.edges, axis=1), axis=0)
+    assert np.array_equal(topology.edges, expected)
+    turned = faces.copy()
+    turned[5] = turned[5, ::-1]
+    assert not edge_topology(turned).consistent
+    opened = edge_topology(faces[1:])
+    assert np.count_nonzero(opened.counts == 1) == 3 and opened.consistent
+
+
+def test_bounds_are_each_columns_least_and_greatest():
+    points = np.random.default_rng(0).normal(size=(1001, 3)) * [1.0, 10.0, 100.0]
+    low, high = bounds(points)
+    assert np.array_equal(low, points.min(axis=0)) and np.array_equal(high, points.max(axis=0))

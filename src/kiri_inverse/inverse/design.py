@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from ..core import forked
 from ..core.elastica import ElasticaFit, fit_elastica
-from ..core.geometry import widths
+from ..core.geometry import bounds, widths
 from ..defaults import (
     BOUNDARY_WIDTH,
     CHECK_SAMPLES,
@@ -369,7 +369,8 @@ def design(
             warmed = pool.submit(warm_up) if _face_count(target) > WARM_UP_FACES else None
             with clock("load"):
                 mesh = _as_mesh(target, units, scale, strict)
-            size = float(np.ptp(mesh.vertices, axis=0).max())
+            low, high = bounds(mesh.vertices)
+            size = float((high - low).max())
             with clock("open"):
                 mesh = open_surface(mesh, cut_plane, stretch_axis)
             if sheet_length is not None:

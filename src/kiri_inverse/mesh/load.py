@@ -18,6 +18,7 @@ import numpy.typing as npt
 from ..core.geometry import (
     Topology,
     boundary_loops,
+    bounds,
     doubled_areas,
     edge_topology,
     group_rows,
@@ -167,7 +168,8 @@ def _clean(
     n_used = int(np.count_nonzero(np.bincount(faces.ravel(), minlength=len(vertices))))
     vertices, faces = merge_vertices(vertices, faces, MERGE_TOLERANCE)
     merged = n_used - len(vertices)
-    span = float(np.ptp(vertices, axis=0).max()) or 1.0
+    low, high = bounds(vertices)
+    span = float((high - low).max()) or 1.0
     n_faces = len(faces)
     doubled_area = doubled_areas(np.take(vertices, faces, axis=0))
     keep = doubled_area > (MERGE_TOLERANCE * span) ** 2
