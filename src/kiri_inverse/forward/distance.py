@@ -75,10 +75,14 @@ class Surface:
 
         self._vertices = np.ascontiguousarray(vertices, dtype=np.float64)
         self._faces = np.ascontiguousarray(faces, dtype=np.int64)
-        self.triangles = np.take(self._vertices, self._faces, axis=0)
-        self.samples = _samples(self.triangles, samples, seed)
+        self.samples = sample_surface(self.triangles, samples, seed) if samples else np.empty((0, 3))
         self._tree = igl.AABB()
         self._tree.init(self._vertices, self._faces)
+
+    @functools.cached_property
+    def triangles(self) -> Array:
+        """The triangles' corners, ``(n, 3, 3)`` (made when first asked for)."""
+        return np.take(self._vertices, self._faces, axis=0)
 
     def distance(self, points: Array) -> Array:
         """Distance from each of ``points (n, 3)`` to the surface: to its nearest point."""
@@ -108,7 +112,9 @@ class ForkedSurface:
                           for piece in np.array_split(self._faces, pieces)]
         self._built: dict[int, float] = {}  # each child's seconds to build its tree, once said
         self._here: Surface | None = None  # the whole surface, should a child fail
-        self.samples = _samples(np.take(self._vertices, self._faces, axis=0), samples, seed)
+        self.samples = np.empty((0, 3))
+        if samples:
+            self.samples = sample_surface(np.take(self._vertices, self._faces, axis=0), samples, seed)
 
     @property
     def seconds(self) -> float:
@@ -148,9 +154,6 @@ class ForkedSurface:
             child.close()
 
 
-def _samples(triangles: Array, samples: int, seed: int) -> Array:
-    """``samples`` points spread on ``triangles`` by area (``seed``)."""
-    return sample_surface(triangles, samples, seed) if samples else np.empty((0, 3))
 
 
 def _serve(vertices: Array, faces: npt.NDArray[np.intp], pipe) -> None:
