@@ -132,41 +132,58 @@ def test_a_second_order_correction_takes_the_newton_step_the_merit_rejects(monke
 
 
 class _Simplex:
-    """The point of the simplex x >= 0, sum(x) = 1 nearest ``aim``: a quadratic with linear
-    constraints, so that one step's model is the problem itself."""
+    """The point of the simplex x >= 0, sum(x) = 1 nearest ``aim`` in the metric
+    ``Q = I - bend 11' / n``: a quadratic with linear constraints, so that one step's model
+    is the problem itself. On the plane sum(x) = 1 the metric's second term is constant, so
+    the nearest point is the Euclidean one whatever ``bend``; past 1, ``Q`` is not positive
+    definite (along 1), only on the plane."""
 
-    def __init__(self, aim):
-        self.aim = np.asarray(aim, dtype=float)
+    def __init__(self, aim, bend=0.0):
+        self.aim, self.bend = np.asarray(aim, dtype=float), bend
+
+    def metric(self, n):
+        return np.eye(n) - self.bend * np.ones((n, n)) / n
 
     def at(self, x):
         n = len(x)
-        value = 0.5 * float((x - self.aim) @ (x - self.aim))
+        gradient = self.metric(n) @ (x - self.aim)
+        value = 0.5 * float((x - self.aim) @ gradient)
         equality = np.array([x.sum() - 1.0])
-        return sqp.Point(value, x - self.aim, equality, np.ones((1, n)), x.copy(), np.eye(n))
+        return sqp.Point(value, gradient, equality, np.ones((1, n)), x.copy(), np.eye(n))
 
     def hessian(self, x, point, y, z):
-        return np.eye(len(x))
+        return self.metric(len(x))
 
 
-def test_a_step_whose_working_set_changes_is_the_exact_step_of_the_working_set_it_ends_with():
+@pytest.mark.parametrize(("bend", "factorized"), [(0.0, [0]), (2.0, [0, 3, 1])])
+def test_a_step_whose_working_set_changes_is_the_exact_step_of_the_working_set_it_ends_with(
+        bend, factorized, monkeypatch):
     # From (0, 0.5, 0.5, 0), x0 = 0 and x3 = 0 held: on them the step goes to (0, 0.85,
-    # 0.15, 0), where both pull the wrong way and are let go, which takes them out of the
-    # matrix the step factorizes; the step on the equality alone goes to the aim, where
-    # x2 < 0 joins (through the Schur complement, the matrix kept). Whatever the working
-    # set it ends with, the step must be the exact solution of the quadratic model on it:
-    # the KKT system solved whole. Kept in the matrix after they left, the two rows' rho a a'
+    # 0.15, 0), where both pull the wrong way and are let go; the step on the equality
+    # alone goes to the aim, where x2 < 0 joins (through the Schur complement, the matrix
+    # kept). Whatever the working set it ends with, the step must be the exact solution of
+    # the quadratic model on it: the KKT system solved whole. With the metric positive
+    # definite (bend 0) the matrix factorized is the Hessian alone, no row in it, and no
+    # row's release changes it; with it not (bend 2) the Hessian alone fails (0 rows), the
+    # matrix holds the three rows the step starts with (W + rho A'A), and the two rows let
+    # go take it out for a new one: kept in the matrix after they left, their rho a a'
     # bend the step (by 0.3); a row that joins solved with R instead of R' ends it elsewhere.
-    problem, x = _Simplex([0.8, 0.5, -0.2, -0.1]), np.array([0.0, 0.5, 0.5, 0.0])
+    problem, x = _Simplex([0.8, 0.5, -0.2, -0.1], bend), np.array([0.0, 0.5, 0.5, 0.0])
     point = problem.at(x)
     working = np.flatnonzero(point.inequalities <= 1e-10)
     assert list(working) == [0, 3]
     no_guards = (np.zeros(0), np.zeros((0, 4)))
+    rows = []
+    factorize = sqp._factorized
+    monkeypatch.setattr(sqp, "_factorized", lambda hessian, size, gradient, a, *rest, **named: (
+        rows.append(len(a)), factorize(hessian, size, gradient, a, *rest, **named))[1])
     dx, y, z, ended, guarded = sqp._step(problem, x, point, no_guards, np.zeros(1), np.zeros(4),
                                          working, 0.0, 1e-10, 1.0, sqp._Buffers())
     assert list(ended) == [2] and not guarded
+    assert rows == factorized
     a = np.vstack([point.equality_jacobian, point.inequality_jacobian[ended]])
     c = np.concatenate([point.equalities, point.inequalities[ended]])
-    kkt = np.block([[np.eye(4), -a.T], [a, np.zeros((len(a), len(a)))]])
+    kkt = np.block([[problem.metric(4), -a.T], [a, np.zeros((len(a), len(a)))]])
     exact = np.linalg.solve(kkt, np.concatenate([-point.gradient, -c]))
     np.testing.assert_allclose(dx, exact[:4], atol=1e-14)
     # y = -1/15: x0 + x1 + x3 = 1.2 + 3 y = 1.

@@ -9,12 +9,14 @@ set, for starts near a solution (a warm start), where it converges quadratically
 working set starts as the inequalities that hold with equality at the start; a step that
 would break inequalities outside it adds those, and those whose multipliers come out
 negative are let go, together, not to join again in that step (one at a time, the inner
-loop took three times as many factorizations on the mechanics chain). The model is
-convexified on the constraints' tangent space (``W + rho A'A``, which does not change
-the step, plus ``delta I`` until its Cholesky factorization exists) and factorized once a
-step, for the working set the step starts with (a row that joins it within the step
+loop took three times as many factorizations on the mechanics chain). The model's
+matrix is factorized once a step: ``W`` alone where it is positive definite (then every
+row enters through the Schur complement and no change of the working set needs a new
+factorization), else convexified on the constraints' tangent space (``W + rho A'A``,
+which does not change the step, plus ``delta I`` until its Cholesky factorization
+exists) for the working set the step starts with (a row that joins it within the step
 enters through the Schur complement, one of those rows let go makes a new
-factorization), and a step that
+factorization); and a step that
 does not lower the l1 merit function ``f + pi (|c|_1 + |min(g, 0)|_1)`` by a share of
 what the model predicts is replaced by a shorter one bent towards steepest descent (a
 Levenberg term ``lambda I``, relative to the Hessian's largest entry: at least 1e-4 and
@@ -238,10 +240,17 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
         last = attempt == limit - 1  # no more changes of the working set: its step stands
         rows = np.flatnonzero(held)
         if base is None or not held[base].all():
-            base = rows
             matrix = buffers.get("matrix", hessian.shape, "F")
-            factor, gradient, delta = _factorized(hessian, size, point.gradient, jacobian[base],
-                                                  values[base], levenberg, delta, matrix)
+            found = None
+            if base is None:  # W alone where it is convex: then no row's release makes a new factorization
+                base = rows[:0]
+                found = _factorized(hessian, size, point.gradient, jacobian[base], values[base], levenberg, 0.0,
+                                    matrix, shift=False)
+            if found is None:
+                base = rows
+                found = _factorized(hessian, size, point.gradient, jacobian[base], values[base], levenberg, delta,
+                                    matrix)
+            factor, gradient, delta = found
             # X = R'^-1 [g, A'] for each row as it first joins:
             # A K^-1 A' = X_A' X_A and A K^-1 g = X_A' X_g.
             roots = buffers.get("roots", (len(x), len(values)), "F")
@@ -284,23 +293,29 @@ def _solved(schur: Array, right: Array) -> Array:
 
 
 def _factorized(hessian: Array, size: float, gradient: Array, a: Array, c: Array, levenberg: float,
-                delta: float, out: Array) -> tuple[Array, Array, float]:
+                delta: float, out: Array, shift: bool = True) -> tuple[Array, Array, float] | None:
     """The Cholesky factor ``R`` (upper, in ``out``: Fortran's order, the Hessian's shape)
     of ``W + rho A'A + (delta + levenberg size) I``, the model's gradient with its
     ``rho A'c``, and the ``delta`` that made it positive definite (raised from the one
     given ten times a try, from 1e-4 of the Hessian's largest entry: IPOPT's first trial
     shift; from 1e-10, a cold solve of the mechanics chain tried nine shifts that failed
-    before one of 1e-3 or 1e-2 held)."""
+    before one of 1e-3 or 1e-2 held). Without ``shift``, the matrix as given (``delta``
+    0 for ``W`` alone, ``a`` empty), or None where it is not positive definite or its
+    factor's least pivot squared is below 1e-8 of the Hessian's largest entry (so nearly
+    singular that ``rho A'A`` should steady it)."""
     rho = size / max(float(np.abs(a).max(initial=0.0)) ** 2, 1e-300)
     diagonal = out.reshape(-1, order="F")[:: len(gradient) + 1]  # a view of its diagonal
     while True:
         # The upper triangle of W + rho A'A, which is all the factorization reads, made in place.
         np.copyto(out, hessian)
-        _syrk(rho, a, beta=1.0, c=out, trans=1, lower=0, overwrite_c=1)
+        if len(a):
+            _syrk(rho, a, beta=1.0, c=out, trans=1, lower=0, overwrite_c=1)
         diagonal += delta + levenberg * size
         factor, info = _potrf(out, lower=False, overwrite_a=True, clean=False)
-        if info == 0:
+        if info == 0 and (shift or diagonal.min() ** 2 >= 1e-8 * size):
             return factor, gradient + rho * (c @ a), delta
+        if not shift:
+            return None
         delta = max(1e-4 * size, 10.0 * delta)
 
 
