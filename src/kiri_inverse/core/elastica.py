@@ -146,7 +146,7 @@ def moduli_from_chord_ratios(ratios: npt.ArrayLike) -> Array:
     """Vectorized :func:`modulus_from_chord_ratio` by a fine table (k to ~1e-8); 0 where the
     ratio is 1 or more (a taut ribbon, flat)."""
     table_r, table_k = _ratio_table()
-    return np.asarray(np.interp(np.clip(ratios, 0.0, 1.0), table_r, table_k))
+    return np.asarray(np.interp(np.asarray(ratios, dtype=float).clip(0.0, 1.0), table_r, table_k))
 
 
 def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array, Array, Array]:
@@ -163,13 +163,21 @@ def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array
         Deflection from the chord (positive, zero at the ends).
     """
     length, k = np.broadcast_arrays(np.asarray(length, dtype=float), np.asarray(k, dtype=float))
-    s = np.linspace(-0.5 * length, 0.5 * length, samples, axis=-1)
+    # The elastica is symmetric about its midpoint (y odd in s, w even): its functions are
+    # evaluated on the half s >= 0 and mirrored onto the other.
+    lower = samples // 2  # the samples below the midpoint
+    s = np.linspace(-0.5 * length, 0.5 * length, samples, axis=-1)[..., lower:]
     length, k = length[..., None], k[..., None]
     m = k * k
     lam = 2.0 * _special().ellipk(m) / length
     _, cn, _, phase = _special().ellipj(lam * s, m)
     y = (2.0 / lam) * ellipeinc(np.clip(phase, -np.pi / 2, np.pi / 2), m) - s
     w = (2.0 * k / lam) * cn
+
+    def mirrored(upper: Array, sign: float) -> Array:
+        return np.concatenate([sign * upper[..., ::-1][..., :lower], upper], axis=-1)
+
+    s, y, w = mirrored(s, -1.0), mirrored(y, -1.0), mirrored(w, 1.0)
     w[..., [0, -1]] = 0.0
     return s, y, w
 

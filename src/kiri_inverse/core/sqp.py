@@ -263,13 +263,13 @@ def _step(problem: Problem, x: Array, point: Point, guards: tuple[Array, Array],
         root_a, c = roots[:, rows], values[rows]
         schur, right = root_a.T @ root_a, root_a.T @ root_g - c
         nu = _solved(schur, right)
-        # The step R^-1 (X_A nu - X_g).
-        dx = _trtrs(factor, root_a @ nu - root_g, lower=0, trans=0)[0]
         pulling = nu[m_eq:] < -1e-12 * scale
         if pulling.any() and not last:  # let go of those pulling the wrong way
             held[rows[m_eq:][pulling]] = False
             released[rows[m_eq:][pulling]] = True
             continue
+        # The step R^-1 (X_A nu - X_g).
+        dx = _trtrs(factor, root_a @ nu - root_g, lower=0, trans=0)[0]
         broken = ~held & ~released & (values + jacobian @ dx < -feasibility)
         if broken.any() and not last:
             held |= broken

@@ -42,12 +42,11 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
-from scipy.linalg.blas import dsyrk as _syrk
 from scipy.optimize import minimize
 
 from ..core.elastica import energy_and_force, moduli_from_chord_ratios, rise
@@ -103,7 +102,7 @@ def _ribbon_stiffness(chord: Array, length: Array, stiffness: float, k: Array) -
     from scipy.special import ellipe, ellipk
 
     ratio = chord / length
-    k = np.clip(k, 1e-3, None)
+    k = k.clip(1e-3, None)
     m = k * k
     big_k, big_e = ellipk(m), ellipe(m)
     dk_big = (big_e - (1.0 - m) * big_k) / (k * (1.0 - m))
@@ -177,6 +176,26 @@ class _Chain:
         segments = np.arange(len(self.steps))
         below = (segments[None, :] < self.node[:, None]).astype(float)
         return below + self.weight[:, None] * (segments[None, :] == self.node[:, None])
+
+    def held_stiffness(self, stiffness: Array, run: Array) -> Array:
+        """The ribbons' ``J' D J`` (``J = holds * run``, each attachment's d height / d phi;
+        ``D`` each ribbon's ``stiffness``): its upper triangle in Fortran's order, zeros below.
+
+        From its structure, not by a product: ribbon ``i`` holds every segment before its
+        own, ``node_i``, wholly and that one by ``weight_i``, so entry ``(j, l)``, ``j < l``,
+        is ``run_j run_l A_l`` with ``A_l`` the stiffness of the ribbons held beyond segment
+        ``l`` plus ``weight D`` of those held in it, and the diagonal's ``run_l^2 B_l`` the
+        same with ``weight^2`` (measured at 160 segments and 51 ribbons: 25 against 53 us
+        for BLAS's ``syrk`` of ``D^1/2 J``)."""
+        segments = len(self.steps)
+        own = np.bincount(self.node, stiffness, segments)
+        beyond = np.cumsum(own[::-1])[::-1] - own  # held by ribbons of later segments
+        along = beyond + np.bincount(self.node, stiffness * self.weight, segments)
+        upper = np.multiply.outer(run * along, run).T  # Fortran's order: entry (j, l) is run_j run_l A_l
+        upper *= _upper_mask(segments)
+        entries = upper.reshape(-1, order="F")
+        entries[:: segments + 1] = run * run * (beyond + np.bincount(self.node, stiffness * self.weight**2, segments))
+        return upper
 
     @cached_property
     def above(self) -> Array:
@@ -255,6 +274,14 @@ def _chain(boundary: Array, stations: Array, segments: int) -> _Chain:
     return dataclasses.replace(chain, lengths=np.maximum(chain.lengths, chain.chords(flat)))
 
 
+@cache
+def _upper_mask(n: int) -> Array:
+    """1 on and above the diagonal of an ``(n, n)`` matrix in Fortran's order, 0 below."""
+    mask = np.asfortranarray(np.triu(np.ones((n, n))))
+    mask.flags.writeable = False
+    return mask
+
+
 def _capped(elastic: Array, cap: Array) -> tuple[Array, Array, Array]:
     """Where the joints' moments are capped (a finite ``cap``), the caps there (1 where
     none), and the capped moment's argument ``elastic / cap`` (0 where none)."""
@@ -282,9 +309,9 @@ def _joint_energy(turn: Array, stiffness: float, step: Array | float, cap: Array
 def _joint_stiffness(turn: Array, stiffness: float, step: Array | float, cap: Array) -> Array:
     """``d moment / d turn`` of :func:`_joint_energy`'s joints: ``EI / step``, times
     ``sech^2`` of the moment's argument where the moment is capped."""
-    elastic = np.broadcast_to(stiffness / step, np.shape(turn))
+    elastic = stiffness / step
     finite, _, x = _capped(elastic * turn, cap)
-    return np.where(finite, elastic / np.cosh(np.clip(x, -300.0, 300.0)) ** 2, elastic)
+    return np.where(finite, elastic / np.cosh(x.clip(-300.0, 300.0)) ** 2, elastic)
 
 
 def energy_terms(
@@ -365,8 +392,7 @@ class _Energy:
         turning = chain.counts * _joint_stiffness(chain.turn(state.phi), self.boundary_stiffness, chain.joints,
                                                   self.caps)
         stiffness = 4.0 * _ribbon_stiffness(state.chord, chain.lengths, self.ribbon_stiffness, state.k)
-        # The ribbons' J' D J (J the attachments' d height / d phi), D >= 0: BLAS's syrk of D^1/2 J.
-        hessian = _syrk(1.0, np.sqrt(stiffness)[:, None] * (chain.holds * state.run), trans=1, lower=0)
+        hessian = chain.held_stiffness(stiffness, state.run)
         diagonal = -pull * state.rise
         diagonal[1:] += turning[1:-1]
         diagonal[:-1] += turning[1:-1]
