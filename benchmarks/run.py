@@ -18,7 +18,9 @@ exactly 2 * 25 * E(m = 0.36) = 70.904170 mm long. For each size the script
   geodesic's end points;
 - at the largest size, measures the floor in the same run: the fixed costs (the whole
   command on the smallest target) plus reading the STL and one sort of a key of each
-  corner, in a fresh process between the command's runs (median);
+  corner, each in a fresh process between the command's runs (medians; the end-to-end
+  time over the floor is the median of each run's ratio to the floor measured beside it,
+  so that the machine's speed, which drifts over a run, is the same in both);
 - prints a table with the ratios and the geodesic errors and writes it as Markdown.
 
 Then it times the mechanics model's solve (:func:`kiri_inverse.forward.mechanics.solve`,
@@ -151,9 +153,10 @@ def main() -> None:
     help_times = [measure([cli, "--help"])[0] for _ in range(5)]
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
+        small_target, _ = make_target(min(args.sizes), folder)  # the floor's fixed costs
         for size in args.sizes:
             target, n_faces = make_target(size, folder)
-            walls, peaks, timings, lengths, naive, floor = [], [], [], [], [], []
+            walls, peaks, timings, lengths, naive, floor, fixed = [], [], [], [], [], [], []
             for run in range(args.runs):
                 report = folder / f"r{run}.json"
                 wall, peak, code = measure([cli, str(target), "-o", str(folder / "o.dxf"), "--report", str(report), "-q"])
@@ -175,6 +178,8 @@ def main() -> None:
                     if int(keys) != 3 * int(count):
                         raise SystemExit(f"the floor read {keys} corners of {count} triangles in {target}")
                     floor.append(float(seconds))
+                    # The fixed costs: the whole command on the smallest target, between these runs.
+                    fixed.append(measure([cli, str(small_target), "-o", str(folder / "o.dxf"), "-q"])[0])
             steps = {name: statistics.median(t[name] for t in timings) for name in timings[0]}
             row = {
                 "faces": n_faces,
@@ -185,6 +190,8 @@ def main() -> None:
             }
             if floor:
                 row["read_and_sort"] = statistics.median(floor)
+                row["fixed"] = statistics.median(fixed)
+                row["over_floor"] = statistics.median(w / (f + r) for w, f, r in zip(walls, fixed, floor))
             if naive:
                 build, solve, distance, _ = (statistics.median(column) for column in zip(*naive))
                 row.update(naive_build=build, naive_solve=solve, naive_error=distance / EXACT - 1.0,
@@ -214,14 +221,15 @@ def main() -> None:
         )
     largest, smallest = max(rows, key=lambda row: row["faces"]), min(rows, key=lambda row: row["faces"])
     if "read_and_sort" in largest and len(rows) > 1:
-        fixed, floor_time = smallest["wall"], smallest["wall"] + largest["read_and_sort"]
+        fixed, floor_time = largest["fixed"], largest["fixed"] + largest["read_and_sort"]
         lines += [
             "",
             f"The floor at {largest['faces']} faces: the fixed costs (the whole command on the {smallest['faces']}-face "
             f"target: Python's start-up, the imports, the fit, the pattern, the files) {fixed:.2f} s, plus reading the "
             f"STL and one sort of a key of each of its {3 * largest['faces']} corners {largest['read_and_sort']:.3f} s "
-            f"(median of {args.runs}, between the command's runs): "
-            f"{floor_time:.2f} s. End to end is {largest['wall'] / floor_time:.1f} times that.",
+            f"(medians of {args.runs}, both between the command's runs): "
+            f"{floor_time:.2f} s. End to end is {largest['over_floor']:.1f} times that (the median of each run's "
+            f"ratio to the floor measured beside it).",
         ]
         if "naive_build" in largest:
             goal = largest["naive_build"] / 20.0

@@ -154,8 +154,6 @@ class ForkedSurface:
             child.close()
 
 
-
-
 def _serve(vertices: Array, faces: npt.NDArray[np.intp], pipe) -> None:
     """A :class:`ForkedSurface`'s child (``pipe`` its end of the pipe): build the tree of
     ``faces``, say how long it took, then answer each array of points sent with their
