@@ -151,9 +151,11 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
             "droplet, its two searches on two CPUs;") in reference
     bare, goal = ([row[column] for row in tuned] for column in (4, 5))
     searches = [f"{float(g) - float(b):.1f}" for b, g in zip(bare, goal, strict=True)]
+    reach = (f"for that the search would have to take {searches[0]} and {searches[1]} s,"
+             if all(float(g) > float(b) for b, g in zip(bare, goal, strict=True)) else
+             "less than the command takes without its search,")
     assert (f"Without its search the command took {bare[0]} and {bare[1]} s, where 20 times as fast as before would "
-            f"be {goal[0]} and {goal[1]} s: for that the search would have to take {searches[0]} and {searches[1]} "
-            "s,") in speed
+            f"be {goal[0]} and {goal[1]} s: {reach}") in speed
     egg, wide = _rows(before, "egg dome")[0], _rows(before, "wide dome")[0]
     assert (f"an egg-shaped dome of {egg[1]} faces ({egg[2]} ribbons) and a wide dome of {wide[2]} ribbons, the "
             f"tuned command took {egg[3]} and {wide[3]} s.") in speed
