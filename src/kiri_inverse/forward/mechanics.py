@@ -185,7 +185,7 @@ class _Chain:
         own, ``node_i``, wholly and that one by ``weight_i``, so entry ``(j, l)``, ``j < l``,
         is ``run_j run_l A_l`` with ``A_l`` the stiffness of the ribbons held beyond segment
         ``l`` plus ``weight D`` of those held in it, and the diagonal's ``run_l^2 B_l`` the
-        same with ``weight^2`` (measured at 160 segments and 51 ribbons: 25 against 53 us
+        same with ``weight^2`` (measured at 160 segments and 51 ribbons: 23 against 70 us
         for BLAS's ``syrk`` of ``D^1/2 J``)."""
         segments = len(self.steps)
         own = np.bincount(self.node, stiffness, segments)
