@@ -54,8 +54,9 @@ def test_gradient_matches_finite_differences(circle):
 
 
 def test_hessian_matches_finite_differences_of_the_gradient(circle):
-    # Catches a wrong factor of the end joints (they turn by twice their segment's change),
-    # a wrong sign of the chords' curvature term, or the ribbons' d^2U/dc^2.
+    # Catches a wrong factor of the end joints (they turn by twice their segment's change)
+    # or a wrong sign of the chords' curvature term; not the ribbons' d^2U/dc^2 or J' D J,
+    # a 1e-5 part of the largest entry here (the next test checks them alone).
     chain = centred_chain(circle)
     rng = np.random.default_rng(2)
     phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
@@ -66,6 +67,31 @@ def test_hessian_matches_finite_differences_of_the_gradient(circle):
                                     - energy_terms(phi - h * e, chain, *STIFF, lateral)[1]) / (2 * h)
                                    for e in np.eye(len(phi))])
         assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
+
+
+def test_the_ribbons_term_of_the_hessian_is_their_j_d_j(circle):
+    """The ribbons' term is a 1e-5 part of the whole Hessian's largest entry (the joints'),
+    below what the test above resolves; checked alone: ``_Chain.held_stiffness`` against
+    its definition, the product ``J' D J`` with ``J = holds * run``, and the Hessian
+    without the boundary's stiffness against differences of the gradient. Catches a
+    ribbon's weight in its own segment taken squared off the diagonal (or not squared
+    on it), or a ribbon counted as holding its own segment wholly."""
+    chain = centred_chain(circle)
+    rng = np.random.default_rng(4)
+    stiffness, run = rng.uniform(0.1, 1.0, len(chain.lengths)), rng.uniform(0.2, 1.0, len(chain.steps))
+    jacobian = chain.holds * run
+    expected = jacobian.T @ (stiffness[:, None] * jacobian)
+    upper = chain.held_stiffness(stiffness, run)
+    assert upper.flags.f_contiguous and not np.tril(upper, -1).any()
+    assert np.abs(upper - np.triu(expected)).max() < 1e-12 * np.abs(expected).max()
+    phi = 0.9 * chain.phi0 + 0.02 * rng.normal(size=len(chain.phi0))
+    ribbons_only = (1e-9 * STIFF[0], STIFF[1])  # the joints all but gone
+    analytic = energy_hessian(phi, chain, *ribbons_only)
+    h = 1e-6
+    numeric = np.column_stack([(energy_terms(phi + h * e, chain, *ribbons_only)[1]
+                                - energy_terms(phi - h * e, chain, *ribbons_only)[1]) / (2 * h)
+                               for e in np.eye(len(phi))])
+    assert np.abs(numeric - analytic).max() < 1e-5 * np.abs(analytic).max()
 
 
 def test_the_newton_steps_hessian_is_the_lagrangians_at_the_points_own_state(circle):
