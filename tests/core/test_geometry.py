@@ -93,7 +93,8 @@ def test_group_rows_regroups_only_the_rows_a_collision_touched(monkeypatch):
 def test_edge_topology_of_a_closed_and_an_opened_sphere():
     """A sphere's mesh has E = V + F - 2 edges, each held by two faces and run once each
     way; one face turned over breaks that, and a face taken out leaves its three edges
-    held once. The edges are trimesh's own."""
+    held once. The edges are trimesh's own. An edge whose two faces both run it the same
+    way, either way, is no consistent winding (each caught by one half of the rule)."""
     sphere = trimesh.creation.icosphere(subdivisions=3)
     faces = np.asarray(sphere.faces, dtype=np.intp)
     topology = edge_topology(faces)
@@ -106,6 +107,10 @@ def test_edge_topology_of_a_closed_and_an_opened_sphere():
     assert not edge_topology(turned).consistent
     opened = edge_topology(faces[1:])
     assert np.count_nonzero(opened.counts == 1) == 3 and opened.consistent
+    # Two faces on the edge 1-2: run once each way, both from 1 to 2, both from 2 to 1.
+    assert edge_topology(np.array([[0, 1, 2], [2, 1, 3]])).consistent
+    assert not edge_topology(np.array([[0, 1, 2], [1, 2, 3]])).consistent
+    assert not edge_topology(np.array([[0, 2, 1], [2, 1, 3]])).consistent
 
 
 def test_bounds_are_each_columns_least_and_greatest():
