@@ -173,10 +173,14 @@ def test_a_step_whose_working_set_changes_is_the_exact_step_of_the_working_set_i
     working = np.flatnonzero(point.inequalities <= 1e-10)
     assert list(working) == [0, 3]
     no_guards = (np.zeros(0), np.zeros((0, 4)))
-    rows = []
+    rows = []  # the rows each factorization holds
     factorize = sqp._factorized
-    monkeypatch.setattr(sqp, "_factorized", lambda hessian, size, gradient, a, *rest, **named: (
-        rows.append(len(a)), factorize(hessian, size, gradient, a, *rest, **named))[1])
+
+    def counted(hessian, size, gradient, a, *rest, **named):
+        rows.append(len(a))
+        return factorize(hessian, size, gradient, a, *rest, **named)
+
+    monkeypatch.setattr(sqp, "_factorized", counted)
     dx, y, z, ended, guarded = sqp._step(problem, x, point, no_guards, np.zeros(1), np.zeros(4),
                                          working, 0.0, 1e-10, 1.0, sqp._Buffers())
     assert list(ended) == [2] and not guarded
