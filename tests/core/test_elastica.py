@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.special import ellipe, ellipk
+from scipy.special import ellipe, ellipj, ellipk
 from scipy.special import ellipeinc as scipy_ellipeinc
 
 from kiri_inverse.core.elastica import (
@@ -55,6 +55,21 @@ def test_scipy_ellipeinc_trap_is_avoided():
     phi = np.linspace(-np.pi / 2, np.pi / 2, 101)
     np.testing.assert_allclose(ellipeinc(phi, 0.3), scipy_ellipeinc(phi, 0.3), atol=1e-12)
     assert float(ellipeinc(np.pi / 2, m)) == pytest.approx(ellipe(m), abs=1e-14)
+
+
+@pytest.mark.parametrize("k", [0.0, 1e-6, 0.05, 0.3, 0.6, 0.85, 0.9, 0.99])
+def test_ribbon_series_against_the_jacobi_functions(k):
+    """The shape's nome series against an independent evaluation: scipy's Jacobi functions
+    (``cn`` and the amplitude) and Carlson's form of ``E(phi | m)``. A nome made from ``K / K'``
+    instead of ``K' / K``, a sign in a denominator, the odd powers' half or too few terms near
+    the largest modulus (eight: 7e-8 mm at k = 0.9) are each far beyond 1e-14 of the length."""
+    length, samples = 40.0, 201
+    s, y, w = ribbon(length, k, samples)
+    m = k * k
+    lam = 2.0 * ellipk(m) / length
+    _, cn, _, phase = ellipj(lam * s, m)
+    np.testing.assert_allclose(y, (2.0 / lam) * ellipeinc(phase, m) - s, rtol=0, atol=1e-14 * length)
+    np.testing.assert_allclose(w[1:-1], ((2.0 * k / lam) * cn)[1:-1], rtol=0, atol=1e-14 * length)
 
 
 def test_chord_ratio_inverse_and_range():
