@@ -68,8 +68,9 @@ def test_ribbon_series_against_the_jacobi_functions(k):
     m = k * k
     lam = 2.0 * ellipk(m) / length
     _, cn, _, phase = ellipj(lam * s, m)
-    np.testing.assert_allclose(y, (2.0 / lam) * ellipeinc(phase, m) - s, rtol=0, atol=1e-14 * length)
-    np.testing.assert_allclose(w[1:-1], ((2.0 * k / lam) * cn)[1:-1], rtol=0, atol=1e-14 * length)
+    tolerance = 1e-14 * length
+    np.testing.assert_allclose(y, (2.0 / lam) * ellipeinc(phase, m) - s, rtol=0, atol=tolerance)
+    np.testing.assert_allclose(w[1:-1], ((2.0 * k / lam) * cn)[1:-1], rtol=0, atol=tolerance)
 
 
 def test_chord_ratio_inverse_and_range():

@@ -180,12 +180,12 @@ def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array
     # every k: the sines and cosines are one table, the moduli only their coefficients.
     m = k * k
     big_k, big_e = _special().ellipk(m), _special().ellipe(m)
-    q = np.exp(-np.pi * _special().ellipkm1(m) / big_k)  # the nome: 0 at k = 0, 0.108 at max_modulus()
+    # The nome: 0 at k = 0, 0.108 at max_modulus().
+    q = np.exp(-np.pi * _special().ellipkm1(m) / big_k)
     largest = float(q.max(initial=0.0))
-    terms = 1 if largest <= 0.0 else min(max(int(np.ceil(np.log(1e-17) / np.log(largest))), 1), SERIES_TERMS)
-    n = np.arange(1, terms + 1)
-    power = q[..., None] ** n  # q^n
-    odd = np.sqrt(q)[..., None] * np.concatenate([np.ones(q.shape + (1,)), power[..., :-1]], axis=-1)  # q^(n - 1/2)
+    terms = 1 if largest <= 0.0 else int(np.ceil(np.log(1e-17) / np.log(largest)))
+    n = np.arange(1, min(max(terms, 1), SERIES_TERMS) + 1)
+    power, odd = q[..., None] ** n, q[..., None] ** (n - 0.5)
     scale = 2.0 * np.pi / big_k**2 * length
     along = (power / (1.0 - power * power)) @ np.sin(2.0 * np.pi * np.outer(n, t))
     across = (odd / (1.0 + odd * odd)) @ np.cos(np.pi * np.outer(2 * n - 1, t))
