@@ -52,6 +52,18 @@ def test_perimeter_preserving_scale_matches_the_ellipse_formula():
     assert np.isnan(perimeter_preserving_scale(loop, 1.6, fixed_axis=0))
 
 
+@pytest.mark.parametrize(("stretch", "axis"), [(1.3, 0), (0.01, 0), (0.7, 1), (1.0, 1)])
+def test_perimeter_preserving_scale_of_a_rectangle_to_rounding(stretch, axis):
+    """A 40 x 30 rectangle keeps its perimeter 2 (W + H) at ``s = (W + H - a W) / H``: exact,
+    so a root search stopped early (bisection to 1e-6 is 1e-7 off) or a scale of the wrong
+    axis shows."""
+    sides = np.array([40.0, 30.0])
+    loop = np.array([[0.0, 0.0], [40.0, 0.0], [40.0, 30.0], [0.0, 30.0]])
+    fixed, free = sides[axis], sides[1 - axis]
+    s = perimeter_preserving_scale(loop, stretch, fixed_axis=axis)
+    assert s == pytest.approx((fixed + free - stretch * fixed) / free, rel=1e-14)
+
+
 def test_strain_limit_of_a_circle_is_pi_over_2_minus_1():
     assert strain_limit(shapes.ellipse(30.0, 30.0, count=4000)) == pytest.approx(np.pi / 2 - 1, rel=1e-5)
 

@@ -11,8 +11,6 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from .numeric import bisect
-
 __all__ = [
     "Topology",
     "axis_run",
@@ -145,24 +143,34 @@ def perimeter_preserving_scale(loop: Array, fixed_scale: float, fixed_axis: int)
 
     The loop is scaled by ``fixed_scale`` along ``fixed_axis`` (0 for x, 1 for y)
     and by the returned factor ``s`` along the other axis, with ``s`` chosen so that
-    the perimeter is unchanged (the perimeter grows monotonically with ``s``, so
-    the root is unique). ``nan`` is returned when no positive ``s`` keeps the
-    perimeter: the fixed stretch alone already makes the loop longer.
+    the perimeter is unchanged. The perimeter is a convex function of ``s`` that grows for
+    ``s > 0`` (a sum of ``hypot(a, s b)``), so Newton's method from above the root comes
+    down onto it without passing it: 5 to 7 steps where bisection to the same 1e-14 took
+    about 50. ``nan`` is returned when no positive ``s`` keeps the perimeter: the fixed
+    stretch alone already makes the loop longer.
     """
     edges = np.roll(loop, -1, axis=0) - loop
     fixed = fixed_scale * edges[:, fixed_axis]
     free = edges[:, 1 - fixed_axis]
     target = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
 
-    def excess(s: float) -> float:
-        return float(np.hypot(fixed, s * free).sum()) - target
+    def excess(s: float) -> tuple[float, float]:
+        """The perimeter at ``s`` less the target, and its derivative."""
+        lengths = np.hypot(fixed, s * free)
+        return float(lengths.sum()) - target, float(s * (free * free / np.maximum(lengths, 1e-300)).sum())
 
-    if excess(0.0) >= 0.0:
+    if excess(0.0)[0] >= 0.0:
         return float("nan")
-    high = 1.0
-    while excess(high) < 0.0:
-        high *= 2.0
-    return bisect(excess, 0.0, high, xtol=1e-14 * high)
+    s = 1.0
+    while excess(s)[0] < 0.0:
+        s *= 2.0
+    for _ in range(100):  # 5 to 7 steps
+        over, slope = excess(s)
+        step = over / slope if slope > 0.0 else 0.0
+        if not step > 1e-15 * s:  # at the root, or the step lost in rounding
+            break
+        s -= step
+    return s
 
 
 def point_polyline_distance(points: Array, polyline: Array) -> Array:
