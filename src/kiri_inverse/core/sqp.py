@@ -90,11 +90,13 @@ def _no_guards(x: Array) -> tuple[Array, Array]:
 
 @dataclass(frozen=True)
 class Solution:
-    """Where :func:`minimize` ended: ``x``; the multipliers ``y`` (equalities) and ``z``
-    (inequalities, ``>= 0``, 0 off the working set); whether the KKT conditions hold to the
-    tolerances; the iterations taken (each a factorization); the KKT error reached."""
+    """Where :func:`minimize` ended: ``x`` and the problem there (``point``, what ``at(x)``
+    gave); the multipliers ``y`` (equalities) and ``z`` (inequalities, ``>= 0``, 0 off the
+    working set); whether the KKT conditions hold to the tolerances; the iterations taken
+    (each a factorization); the KKT error reached."""
 
     x: Array
+    point: Point
     y: Array
     z: Array
     success: bool
@@ -126,7 +128,7 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
                                                    feasibility, scale, buffers)
         error = _error(point, y_new, z_new, scale)
         if not guarded and error <= tolerance and infeasibility(point) <= feasibility:
-            return Solution(x, y_new, z_new, True, iteration, error)
+            return Solution(x, point, y_new, z_new, True, iteration, error)
         penalty = max(penalty, 1.1 * float(np.abs(np.concatenate([y_new, z_new])).max(initial=0.0)))
         here = point.value + penalty * infeasibility(point, total=True)
         # The merit's fall the model predicts: the l1 merit's slope along the step, which the
@@ -148,7 +150,7 @@ def minimize(problem: Problem, start: Array, iterations: int = 40, tolerance: fl
         held = point.inequalities <= feasibility  # those holding with equality, and the working set
         held[working] = True
         working = np.flatnonzero(held)
-    return Solution(x, y, z, False, iterations, error)
+    return Solution(x, point, y, z, False, iterations, error)
 
 
 def _enough(fall: float, predicted: float, here: float) -> bool:

@@ -587,9 +587,12 @@ def solve(
     def violation(phi: Array) -> float:
         return sqp.infeasibility(problem.at(phi))
 
-    phi = _newton(problem, affine_start() if start is None else start) if solver == "newton" else None
-    minimizer = "slsqp" if phi is None else "newton"
-    if phi is None:
+    newton = _newton(problem, affine_start() if start is None else start) if solver == "newton" else None
+    if newton is not None:
+        # The reaction between the clamps, dU/d(separation), is the stretch constraint's
+        # multiplier, which Newton's method has.
+        phi, found, force = newton.x, newton.point, float(newton.y[0])
+    else:
         result = run(affine_start() if start is None else start)
         if start is not None and (not result.success or _crossed(chain, result.x)):
             # Not converged from the given start, or looped: try the affine one, keep the better
@@ -603,15 +606,14 @@ def solve(
             raise InfeasibleError(f"the mechanics model did not converge at strain {eps:.4g}: {result.message}")
         if _crossed(chain, phi):
             raise InfeasibleError(f"the mechanics model's boundary crosses itself at strain {eps:.4g}")
-    found = problem.at(phi)
-    error = sqp.infeasibility(found)
-    # The reaction between the clamps, dU/d(separation), is the stretch constraint's
-    # multiplier: at the minimum the energy's gradient is a combination of the gradients of
-    # the constraints that hold (the stretch, the taut ribbons, nodes on the axis).
-    holding = np.vstack([found.equality_jacobian, found.inequality_jacobian[found.inequalities < 1e-7]])
-    multipliers = np.linalg.lstsq(holding.T, found.gradient, rcond=None)[0]
-    return dataclasses.replace(_surface(chain, phi, eps, found.value, error, loop, samples,
-                                        force=float(multipliers[0])), minimizer=minimizer)
+        found = problem.at(phi)
+        # At the minimum the energy's gradient is a combination of the gradients of the
+        # constraints that hold (the stretch, the taut ribbons, nodes on the axis): the
+        # stretch's share is the reaction.
+        holding = np.vstack([found.equality_jacobian, found.inequality_jacobian[found.inequalities < 1e-7]])
+        force = float(np.linalg.lstsq(holding.T, found.gradient, rcond=None)[0][0])
+    return dataclasses.replace(_surface(chain, phi, eps, found.value, sqp.infeasibility(found), loop, samples,
+                                        force=force), minimizer="slsqp" if newton is None else "newton")
 
 
 def _crossed(chain: _Chain, phi: Array) -> bool:
@@ -624,13 +626,13 @@ def _crossed(chain: _Chain, phi: Array) -> bool:
     return bool(np.abs(chain.turn(phi)).max() > np.pi) or not LineString(chain.nodes(phi)).is_simple
 
 
-def _newton(problem: _Energy, start: Array) -> Array | None:
-    """The chain's directions minimizing ``problem`` by Newton's method from ``start``
-    (:func:`kiri_inverse.core.sqp.minimize`), or None where it does not converge within
+def _newton(problem: _Energy, start: Array) -> sqp.Solution | None:
+    """Newton's method's minimum of ``problem`` from ``start`` (the chain's directions,
+    :func:`kiri_inverse.core.sqp.minimize`), or None where it does not converge within
     :data:`NEWTON_ITERATIONS` or ends turned past pi at a joint or crossing itself."""
     with one_blas_thread():  # small dense factorizations
         found = sqp.minimize(problem, np.asarray(start, dtype=float), NEWTON_ITERATIONS)
-    return found.x if found.success and not _crossed(problem.chain, found.x) else None
+    return found if found.success and not _crossed(problem.chain, found.x) else None
 
 
 def lateral_stiffness(stock: Material, width: float) -> float:
