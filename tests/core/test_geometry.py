@@ -44,6 +44,16 @@ def test_chords_and_widths_of_an_ellipse():
     assert np.isnan(chords(loop, [40.0])[0][0])
 
 
+def test_chords_of_a_u_shape_take_its_lowest_and_highest_crossings():
+    """A U (a 30 x 20 block with a 10 x 15 notch from the top) crossed at stations given out
+    of order: four crossings at the arms, two at the notch, none outside; each station's
+    own (a station matched to another's crossings, or one crossing taken for both, shows)."""
+    loop = np.array([[0, 0], [30, 0], [30, 20], [20, 20], [20, 5], [10, 5], [10, 20], [0, 20]], dtype=float)
+    low, high = chords(loop, [25.0, 35.0, 15.0, 5.0])
+    np.testing.assert_array_equal(low, [0.0, np.nan, 0.0, 0.0])
+    np.testing.assert_array_equal(high, [20.0, np.nan, 5.0, 20.0])
+
+
 def test_perimeter_preserving_scale_matches_the_ellipse_formula():
     loop = shapes.ellipse(30.0, 30.0, count=4000)
     r = perimeter_preserving_scale(loop, 1.3, fixed_axis=0)

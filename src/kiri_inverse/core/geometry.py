@@ -118,18 +118,26 @@ def crossings(loop: Array, x: float) -> tuple[Array, npt.NDArray[np.intp], Array
 def chords(loop: Array, xs: npt.ArrayLike) -> tuple[Array, Array]:
     """Lowest and highest crossings ``(y_low, y_high)`` of a loop at each station ``xs``.
 
-    Both are ``nan`` where the vertical line misses the loop.
+    Both are ``nan`` where the vertical line misses the loop. The stations are sorted, so
+    that the ones an edge crosses (its x from one end, included, to the other, not: a vertex
+    on the line counts once) are one run of them, found by bisection, not by measuring
+    every edge at every station.
     """
-    a = loop[None, :, :]
-    b = np.roll(loop, -1, axis=0)[None, :, :]
-    x = np.atleast_1d(np.asarray(xs, dtype=float))[:, None]
-    hit = ((a[..., 0] <= x) & (x < b[..., 0])) | ((b[..., 0] <= x) & (x < a[..., 0]))
-    dx = np.where(hit, b[..., 0] - a[..., 0], 1.0)
-    y = a[..., 1] + (x - a[..., 0]) / dx * (b[..., 1] - a[..., 1])
-    found = hit.sum(axis=1) >= 2
-    high = np.where(found, np.where(hit, y, -np.inf).max(axis=1), np.nan)
-    low = np.where(found, np.where(hit, y, np.inf).min(axis=1), np.nan)
-    return low, high
+    x = np.atleast_1d(np.asarray(xs, dtype=float))
+    a, b = loop, np.roll(loop, -1, axis=0)
+    order = np.argsort(x, kind="stable")
+    ranked = x[order]
+    first = np.searchsorted(ranked, np.minimum(a[:, 0], b[:, 0]), side="left")
+    count = np.searchsorted(ranked, np.maximum(a[:, 0], b[:, 0]), side="left") - first
+    edge = np.repeat(np.arange(len(loop)), count)
+    station = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+    a, b, at = a[edge], b[edge], x[station]
+    y = a[:, 1] + (at - a[:, 0]) / (b[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+    high, low = np.full(len(x), -np.inf), np.full(len(x), np.inf)
+    np.maximum.at(high, station, y)
+    np.minimum.at(low, station, y)
+    found = np.bincount(station, minlength=len(x)) >= 2
+    return np.where(found, low, np.nan), np.where(found, high, np.nan)
 
 
 def widths(loop: Array, xs: npt.ArrayLike) -> Array:
