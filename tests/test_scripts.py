@@ -150,10 +150,9 @@ def test_the_docs_speed_figures_are_the_last_benchmarks() -> None:
     assert (f"(the whole command {tuned[0][1].split()[0]} and {tuned[1][1].split()[0]} s on the shipped vase and "
             "droplet, its two searches on two CPUs;") in reference
     bare, goal = ([row[column] for row in tuned] for column in (4, 5))
-    searches = [f"{float(g) - float(b):.1f}" for b, g in zip(bare, goal, strict=True)]
-    reach = (f"for that the search would have to take {searches[0]} and {searches[1]} s,"
-             if all(float(g) > float(b) for b, g in zip(bare, goal, strict=True)) else
-             "less than the command takes without its search,")
+    reach = ", ".join(f"on the {name} " + (f"a search of {float(g) - float(b):.1f} s" if float(g) > float(b) else
+                                         "less than the command takes without its search")
+                      for name, b, g in zip(("vase", "droplet"), bare, goal, strict=True))
     assert (f"Without its search the command took {bare[0]} and {bare[1]} s, where 20 times as fast as before would "
             f"be {goal[0]} and {goal[1]} s: {reach}") in speed
     egg, wide = _rows(before, "egg dome")[0], _rows(before, "wide dome")[0]
