@@ -183,8 +183,13 @@ def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array
     # The nome: 0 at k = 0, 0.108 at max_modulus().
     q = np.exp(-np.pi * _special().ellipkm1(m) / big_k)
     largest = float(q.max(initial=0.0))
-    terms = 1 if largest <= 0.0 else int(np.ceil(np.log(1e-17) / np.log(largest)))
-    n = np.arange(1, min(max(terms, 1), SERIES_TERMS) + 1)
+    # Enough terms that q^n < 1e-17 (17 at max_modulus()), at most SERIES_TERMS (k = 1: q = 1).
+    terms = 1
+    if largest >= 1.0:
+        terms = SERIES_TERMS
+    elif largest > 0.0:
+        terms = min(int(np.ceil(np.log(1e-17) / np.log(largest))), SERIES_TERMS)
+    n = np.arange(1, max(terms, 1) + 1)
     power, odd = q[..., None] ** n, q[..., None] ** (n - 0.5)
     scale = 2.0 * np.pi / big_k**2 * length
     along = (power / (1.0 - power * power)) @ np.sin(2.0 * np.pi * np.outer(n, t))

@@ -24,6 +24,7 @@ __all__ = [
     "group_equal",
     "group_rows",
     "hash_rows",
+    "in_intervals",
     "merge_vertices",
     "perimeter",
     "perimeter_preserving_scale",
@@ -118,19 +119,13 @@ def crossings(loop: Array, x: float) -> tuple[Array, npt.NDArray[np.intp], Array
 def chords(loop: Array, xs: npt.ArrayLike) -> tuple[Array, Array]:
     """Lowest and highest crossings ``(y_low, y_high)`` of a loop at each station ``xs``.
 
-    Both are ``nan`` where the vertical line misses the loop. The stations are sorted, so
-    that the ones an edge crosses (its x from one end, included, to the other, not: a vertex
-    on the line counts once) are one run of them, found by bisection, not by measuring
-    every edge at every station.
+    Both are ``nan`` where the vertical line misses the loop. An edge crosses the stations
+    from the x of one of its ends, included, to the other's, not (a vertex on the line counts
+    once), found by :func:`in_intervals`, not by measuring every edge at every station.
     """
     x = np.atleast_1d(np.asarray(xs, dtype=float))
     a, b = loop, np.roll(loop, -1, axis=0)
-    order = np.argsort(x, kind="stable")
-    ranked = x[order]
-    first = np.searchsorted(ranked, np.minimum(a[:, 0], b[:, 0]), side="left")
-    count = np.searchsorted(ranked, np.maximum(a[:, 0], b[:, 0]), side="left") - first
-    edge = np.repeat(np.arange(len(loop)), count)
-    station = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+    edge, station = in_intervals(x, np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0]))
     a, b, at = a[edge], b[edge], x[station]
     y = a[:, 1] + (at - a[:, 0]) / (b[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
     high, low = np.full(len(x), -np.inf), np.full(len(x), np.inf)
@@ -138,6 +133,22 @@ def chords(loop: Array, xs: npt.ArrayLike) -> tuple[Array, Array]:
     np.minimum.at(low, station, y)
     found = np.bincount(station, minlength=len(x)) >= 2
     return np.where(found, low, np.nan), np.where(found, high, np.nan)
+
+
+def in_intervals(values: Array, low: Array, high: Array) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Every pair ``(interval, value)`` with ``low[interval] <= values[value] < high[interval]``,
+    by interval: the values are sorted once, so that each interval's are one run of them,
+    found by bisection, not by testing every value against every interval.
+
+    >>> in_intervals(np.array([3.0, 1.0, 2.0]), np.array([0.0, 2.0]), np.array([2.5, 3.0]))
+    (array([0, 0, 1]), array([1, 2, 2]))
+    """
+    order = np.argsort(values, kind="stable")
+    ranked = values[order]
+    first = np.searchsorted(ranked, low, side="left")
+    count = np.searchsorted(ranked, high, side="left") - first
+    interval = np.repeat(np.arange(len(low)), count)
+    return interval, order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
 
 
 def widths(loop: Array, xs: npt.ArrayLike) -> Array:

@@ -27,6 +27,7 @@ from ..core.elastica import modulus_from_chord_ratio, ribbon, rise
 from ..core.geometry import (
     axis_run,
     chords,
+    in_intervals,
     perimeter,
     perimeter_preserving_scale,
     rows_to_mesh,
@@ -222,21 +223,16 @@ def tilt_bounds(f: Array, y: Array, w: Array, outline: Array) -> tuple[Array, Ar
     that side. Points with ``w = 0`` (the ribbon's ends, on the outline) set no bound. A
     dense outline (a large target's boundary) is taken at every few points, at most
     ``OUTLINE_POINTS``: the curve between moves by a sagitta far below a micrometre. The
-    lifted points are sorted by level, so that the points whose level an edge crosses are
-    one run of them, found by bisection, not by measuring every edge against every point.
+    points whose level an edge crosses are found by :func:`~kiri_inverse.core.geometry.in_intervals`,
+    not by measuring every edge against every point.
     """
     start = outline[:: -(-len(outline) // OUTLINE_POINTS)]
     end = np.roll(start, -1, axis=0)
     span = float(np.ptp(start[:, 0]))
     ribbon, point = np.nonzero(w > 1e-9 * span)  # the lifted points
     levels = y[ribbon, point]
-    order = np.argsort(levels, kind="stable")
-    ranked = levels[order]
-    # Edge e is crossed by the levels in [min y, max y) of its ends: a run of the sorted levels.
-    first = np.searchsorted(ranked, np.minimum(start[:, 1], end[:, 1]), side="left")
-    count = np.searchsorted(ranked, np.maximum(start[:, 1], end[:, 1]), side="left") - first
-    edge = np.repeat(np.arange(len(start)), count)
-    crossing = order[np.repeat(first - np.cumsum(count) + count, count) + np.arange(count.sum())]
+    # Edge e is crossed by the levels in [min y, max y) of its ends.
+    edge, crossing = in_intervals(levels, np.minimum(start[:, 1], end[:, 1]), np.maximum(start[:, 1], end[:, 1]))
     i, level, lift = ribbon[crossing], levels[crossing], w[ribbon[crossing], point[crossing]]
     a, b = start[edge], end[edge]
     x = a[:, 0] + (level - a[:, 1]) / (b[:, 1] - a[:, 1]) * (b[:, 0] - a[:, 0])  # where they cross
