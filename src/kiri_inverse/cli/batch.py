@@ -106,8 +106,7 @@ def _read(target: str) -> bytes | None:
 
 def run(args: argparse.Namespace) -> int:
     """Design every target and write the summary; return the exit code."""
-    import os
-
+    from ..core.forked import cpus
     from .design import build_parser as design_parser
 
     folder = Path(args.output)
@@ -143,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         jobs = [[target, *outputs(name, folder), *args.design_options, *(["--no-clobber"] if args.no_clobber else [])]
                 for target, name in zip(args.targets, names, strict=True)]
-        workers = min(len(jobs), args.jobs or os.cpu_count() or 1)
+        workers = min(len(jobs), args.jobs or cpus())
         with ThreadPoolExecutor(max_workers=workers) as pool:  # each thread waits on its design's process
             results = list(pool.map(_design_one, jobs))
     rows = [_row(target, name, code, message, folder, args.html)

@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..core.forked import cpus
 from ..defaults import MAX_SWEEP_POINTS, MIN_STRAIN
 from ..errors import InfeasibleError, OptionError
 from ..io.files import atomic_write
@@ -233,7 +234,7 @@ def sweep(
     if not np.all(strains >= MIN_STRAIN):
         raise OptionError(f"each strain must be at least {MIN_STRAIN:g}, not {strains.min():g}", parameter="strains")
     tasks = [(width, height, float(k), float(e)) for e in strains for k in k_bo]
-    workers = (os.cpu_count() or 1) if jobs is None else processes(jobs, "jobs")
+    workers = cpus() if jobs is None else processes(jobs, "jobs")
     counted = None if progress is None else functools.partial(progress, "sweep")
     if scheduler is not None:
         from ..cluster import cluster_map
