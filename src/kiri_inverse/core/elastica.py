@@ -189,7 +189,7 @@ def ribbon(length: npt.ArrayLike, k: npt.ArrayLike, samples: int) -> tuple[Array
         terms = SERIES_TERMS
     elif largest > 0.0:
         terms = min(int(np.ceil(np.log(1e-17) / np.log(largest))), SERIES_TERMS)
-    n = np.arange(1, max(terms, 1) + 1)
+    n = np.arange(1, terms + 1)
     power, odd = q[..., None] ** n, q[..., None] ** (n - 0.5)
     scale = 2.0 * np.pi / big_k**2 * length
     along = (power / (1.0 - power * power)) @ np.sin(2.0 * np.pi * np.outer(n, t))

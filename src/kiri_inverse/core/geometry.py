@@ -173,19 +173,18 @@ def perimeter_preserving_scale(loop: Array, fixed_scale: float, fixed_axis: int)
     free = edges[:, 1 - fixed_axis]
     target = float(np.hypot(edges[:, 0], edges[:, 1]).sum())
 
-    def excess(s: float) -> tuple[float, float]:
-        """The perimeter at ``s`` less the target, and its derivative."""
-        lengths = np.hypot(fixed, s * free)
-        return float(lengths.sum()) - target, float(s * (free * free / np.maximum(lengths, 1e-300)).sum())
+    def lengths(s: float) -> Array:  # the edges' lengths at ``s``
+        return np.hypot(fixed, s * free)
 
-    if excess(0.0)[0] >= 0.0:
+    if lengths(0.0).sum() >= target:
         return float("nan")
     s = 1.0
-    while excess(s)[0] < 0.0:
+    while lengths(s).sum() < target:
         s *= 2.0
     for _ in range(100):  # 5 to 7 steps
-        over, slope = excess(s)
-        step = over / slope if slope > 0.0 else 0.0
+        at = lengths(s)
+        slope = s * float((free * free / np.maximum(at, 1e-300)).sum())  # d perimeter / d s
+        step = (float(at.sum()) - target) / slope if slope > 0.0 else 0.0
         if not step > 1e-15 * s:  # at the root, or the step lost in rounding
             break
         s -= step
