@@ -19,6 +19,7 @@ import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 
+from ..core import stops
 from ..errors import KiriError
 from .options import EXIT_CODES, PROG, TERMS, StdoutError
 
@@ -89,12 +90,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     _tune_memory()
     _standard_streams()
     try:
-        with _libraries_quiet(unless=args.debug), _signals_as_exceptions():
+        with _libraries_quiet(unless=args.debug), stops.as_exceptions():
             return int(args.run(args))
     except BrokenPipeError:  # the reader went away (``| head``): quietly, as Unix tools do
         _silence_stdout()
         return 128 + 13
-    except Signalled as stop:
+    except stops.Signalled as stop:
         return _stopped(stop.number)
     except KiriError as error:
         if args.debug:
@@ -106,8 +107,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         return _stopped(signal.SIGINT)
     except Exception as error:  # noqa: BLE001 - last resort: one line, not a traceback
-        if _RECEIVED:  # a signal inside a library (an import) that turned it into its own error
-            return _stopped(_RECEIVED[-1])
+        if stops.RECEIVED:  # a signal inside a library (an import) that turned it into its own error
+            return _stopped(stops.RECEIVED[-1])
         if args.debug:
             raise
         print(
@@ -125,7 +126,7 @@ def program() -> None:
     import os
 
     code = main()
-    if _RECEIVED:
+    if stops.RECEIVED:
         for stream in (sys.stdout, sys.stderr):
             try:
                 stream.flush()
@@ -135,55 +136,12 @@ def program() -> None:
     sys.exit(code)
 
 
-class Signalled(BaseException):
-    """SIGTERM or SIGHUP, raised where the command is, so that its files are cleaned up
-    on the way out like on Ctrl-C."""
-
-    def __init__(self, number: int) -> None:
-        self.number = number
-        super().__init__(f"signal {number}")
-
-
-#: The signals received while the command ran, in order.
-_RECEIVED: list[int] = []
-
-
 def _stopped(number: int) -> int:
     """Say that signal ``number`` stopped the command; its exit code, 128 + the number."""
     name = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated", signal.SIGHUP: "hung up"}.get(
         number, f"signal {number}")
     print(f"{PROG}: {name}; no output was left half-written", file=sys.stderr)  # noqa: T201
     return 128 + number
-
-
-@contextmanager
-def _signals_as_exceptions() -> Iterator[None]:
-    """While the command runs, SIGINT raises KeyboardInterrupt and SIGTERM and SIGHUP
-    :class:`Signalled`, each noted in ``_RECEIVED`` (a library that turns the exception
-    into its own error, as an interrupted import does, is still known to be stopped).
-    Only signals left at their default are taken (``nohup`` keeps SIGHUP ignored), and
-    only in the main thread (a notebook's worker keeps its handlers)."""
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(number: int, _frame: object) -> None:
-        _RECEIVED.append(number)
-        raise KeyboardInterrupt if number == signal.SIGINT else Signalled(number)
-
-    defaults = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: signal.SIG_DFL, signal.SIGHUP: signal.SIG_DFL}
-    previous = {number: signal.getsignal(number) for number in defaults}
-    _RECEIVED.clear()
-    for number, default in defaults.items():
-        if previous[number] is default:
-            signal.signal(number, handler)
-    try:
-        yield
-    finally:
-        for number, old in previous.items():
-            signal.signal(number, old)
 
 
 def _standard_streams() -> None:

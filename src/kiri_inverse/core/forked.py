@@ -20,9 +20,9 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["Forked", "available", "cpus"]
+from . import stops
 
-_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+__all__ = ["Forked", "available", "cpus"]
 
 
 def available() -> bool:
@@ -50,12 +50,9 @@ class Forked:
         self.pipe, child = context.Pipe()
         # The signals wait while the child is made, until it has its own handlers (the
         # parent's would raise in it where nothing catches them).
-        mask = signal.pthread_sigmask(signal.SIG_BLOCK, _SIGNALS)
-        try:
+        with stops.held() as mask:
             self.process = context.Process(target=_child, args=(work, child, self.pipe, mask), daemon=True)
             self.process.start()
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
         child.close()
 
     def receive(self, timeout: float = 0.0) -> list[Any]:
@@ -93,7 +90,7 @@ def _child(work: Callable[[Any], None], pipe: Any, parents_end: Any, mask: set[i
     the fork, is closed here: else the child's own copy would keep the pipe open after
     the parent is gone."""
     sys.stdout = sys.stderr = open(os.devnull, "w")  # noqa: SIM115 - for the child's life
-    for number in _SIGNALS:
+    for number in stops.STOPS:
         if signal.getsignal(number) is not signal.SIG_IGN:
             signal.signal(number, signal.SIG_DFL)
     signal.pthread_sigmask(signal.SIG_SETMASK, mask)  # one that came meanwhile ends it now

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import os
-import signal
 import stat
 import tempfile
 from collections.abc import Callable, Iterator, Sequence
@@ -22,6 +21,7 @@ from contextvars import ContextVar
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..core import stops
 from ..errors import OutputError, TargetFileError, term
 
 if TYPE_CHECKING:
@@ -36,8 +36,6 @@ MESH_FORMATS = (".stl", ".ply", ".glb")
 
 #: What a temporary file's name adds to its destination's: ``.NAME.XXXXXXXX.part``.
 _TEMPORARY_EXTRA = len("..XXXXXXXX.part")
-#: The signals that stop a run, held while a set of files is renamed into place.
-_STOPS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
 #: The files written inside :func:`output_set`, waiting for their rename: (temporary, path).
 _PENDING: ContextVar[list[tuple[str, Path]] | None] = ContextVar("pending_outputs", default=None)
 
@@ -182,8 +180,7 @@ def _commit(pending: list[tuple[str, Path]], no_clobber: bool) -> None:
         # The renames are one step: a stop (Ctrl-C, SIGTERM, SIGHUP) that comes during
         # them is held until they are all done, or it would leave part of the new set
         # beside part of the earlier one.
-        held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
-        try:
+        with stops.held():
             for temporary, path in pending:
                 try:
                     if no_clobber:
@@ -193,8 +190,6 @@ def _commit(pending: list[tuple[str, Path]], no_clobber: bool) -> None:
                         os.replace(temporary, path)
                 except OSError as error:
                     raise OutputError(f"{path}: cannot write there ({error.strerror})") from None
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, held)
     finally:
         for handle in handles:
             os.close(handle)  # and with it the lock
@@ -234,14 +229,11 @@ def _temporary(folder: Path, prefix: str) -> Iterator[list[str]]:
     being known here (one there would leave the file behind). Raises OSError as
     :func:`tempfile.mkstemp` does."""
     made: list[str] = []
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPS)
     try:
-        try:
+        with stops.held():  # a stop that came meanwhile is raised as it ends
             handle, name = tempfile.mkstemp(prefix=prefix, suffix=".part", dir=folder)
             made.append(name)
             os.close(handle)
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, held)  # a stop held meanwhile is raised here
         yield made
     finally:
         for name in made:
