@@ -17,6 +17,7 @@ from kiri_inverse.core import stops
 IMPORTS_STOPPED = r"""
 import importlib, os, random, signal, sys, threading
 from kiri_inverse.core import stops
+signal.signal(signal.SIGINT, signal.default_int_handler)  # whatever the test runner inherited
 if sys.argv[2] == "unguarded":  # the handler without its import guard: what the test must catch
     stops._importing = lambda frame: False
 sys.path.insert(0, sys.argv[1])
@@ -83,7 +84,19 @@ def test_the_imports_test_catches_a_handler_without_the_guard(tmp_path):
     assert said[-1] in ("hung", "stuck"), said[-3:]
 
 
-def test_a_stop_while_held_is_raised_as_the_block_ends_though_another_thread_takes_it():
+@pytest.fixture
+def at_default():
+    """The stops at their defaults in this process, whatever the test runner inherited (a
+    background job's SIGINT is ignored), and as they were afterwards."""
+    defaults = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: signal.SIG_DFL,
+                signal.SIGALRM: signal.SIG_DFL}
+    previous = {number: signal.signal(number, handler) for number, handler in defaults.items()}
+    yield
+    for number, handler in previous.items():
+        signal.signal(number, handler)
+
+
+def test_a_stop_while_held_is_raised_as_the_block_ends_though_another_thread_takes_it(at_default):
     """The main thread blocks the stops while held; another thread (as a BLAS worker does)
     does not, so the kernel gives it the signal and Python runs the handler in the main
     thread anyway: the handler must wait for the block's end."""
@@ -103,7 +116,7 @@ def test_a_stop_while_held_is_raised_as_the_block_ends_though_another_thread_tak
     assert stops.RECEIVED == [signal.SIGINT]
 
 
-def test_a_stop_raises_at_once_outside_held_blocks_and_imports():
+def test_a_stop_raises_at_once_outside_held_blocks_and_imports(at_default):
     with pytest.raises(stops.Signalled) as raised, stops.as_exceptions():
         os.kill(os.getpid(), signal.SIGTERM)
         for _ in range(1000):
