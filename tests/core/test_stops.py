@@ -124,3 +124,30 @@ def test_a_stop_raises_at_once_outside_held_blocks_and_imports(at_default):
     assert raised.value.number == signal.SIGTERM
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # given back
     assert signal.getsignal(signal.SIGALRM) is signal.SIG_DFL
+
+
+def test_a_stop_that_waits_for_another_threads_held_block_is_raised_in_the_main_thread(at_default):
+    """Held in a worker thread, the block's end must not raise the stop there (that thread
+    would die of it and the main thread go on): the main thread raises it."""
+    inside, release, said = threading.Event(), threading.Event(), []
+
+    def worker() -> None:
+        try:
+            with stops.held():
+                inside.set()
+                release.wait(5)
+        except BaseException as error:  # noqa: BLE001 - what the test looks for
+            said.append(type(error).__name__)
+
+    with pytest.raises(KeyboardInterrupt), stops.as_exceptions():
+        thread = threading.Thread(target=worker)
+        thread.start()
+        inside.wait(5)
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(20):  # the stop waits while the worker holds
+            time.sleep(0.001)
+        release.set()
+        thread.join(5)
+        for _ in range(1000):
+            time.sleep(0.001)
+    assert said == []

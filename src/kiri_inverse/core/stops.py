@@ -115,7 +115,8 @@ def as_exceptions() -> Iterator[None]:
 @contextmanager
 def held() -> Iterator[set[int]]:
     """The stops wait while the block runs; one that came is raised as the last held block
-    ends. Yields the thread's signal mask from before (a forked child restores it)."""
+    ends (in the main thread: a block held in another thread leaves it to the retries).
+    Yields the thread's signal mask from before (a forked child restores it)."""
     _holds.append(None)  # first: a stop from here on waits (none is raised before the mask is set back)
     try:
         mask = signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)
@@ -126,4 +127,7 @@ def held() -> Iterator[set[int]]:
     finally:
         _holds.pop()
         if _waiting and not _holds:
-            _raise_waiting()
+            if threading.current_thread() is threading.main_thread():
+                _raise_waiting()
+            elif _active:  # a block held in another thread: the stop is raised in the main thread
+                signal.setitimer(signal.ITIMER_REAL, RETRY)
