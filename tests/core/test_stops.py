@@ -151,3 +151,18 @@ def test_a_stop_that_waits_for_another_threads_held_block_is_raised_in_the_main_
         for _ in range(1000):
             time.sleep(0.001)
     assert said == []
+
+
+def test_an_inner_as_exceptions_leaves_the_outer_one_in_charge(at_default):
+    with pytest.raises(KeyboardInterrupt), stops.as_exceptions():
+        with pytest.raises(stops.Signalled):  # noted before the inner one: it must stay noted
+            os.kill(os.getpid(), signal.SIGTERM)
+            for _ in range(1000):
+                time.sleep(0.001)
+        with stops.as_exceptions():
+            pass
+        assert stops.RECEIVED == [signal.SIGTERM]
+        assert signal.getsignal(signal.SIGALRM) is not signal.SIG_DFL  # the outer one's retries
+        os.kill(os.getpid(), signal.SIGINT)
+        for _ in range(1000):
+            time.sleep(0.001)

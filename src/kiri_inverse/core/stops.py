@@ -85,9 +85,10 @@ def as_exceptions() -> Iterator[None]:
     """Stops become exceptions while the block runs, as the module says. Only signals
     left at their default are taken (``nohup`` keeps SIGHUP ignored), only in the main
     thread (a notebook's worker keeps its handlers), and the retries only where SIGALRM
-    is left at its default too (else a stop inside the import machinery is raised there)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
+    is left at its default too (else a stop inside the import machinery is raised there).
+    Inside an active one, it leaves everything to that one."""
+    if threading.current_thread() is not threading.main_thread() or _stop in map(signal.getsignal, STOPS):
+        yield  # another thread's, or inside an active one: that one is in charge
         return
     defaults = {signal.SIGINT: signal.default_int_handler, signal.SIGTERM: signal.SIG_DFL,
                 signal.SIGHUP: signal.SIG_DFL, signal.SIGALRM: signal.SIG_DFL}
@@ -104,8 +105,8 @@ def as_exceptions() -> Iterator[None]:
         if _waiting:  # one came in the import machinery at the very end
             _raise_waiting()
     finally:
-        _active.clear()
         if previous[signal.SIGALRM] is signal.SIG_DFL:
+            _active.clear()
             signal.setitimer(signal.ITIMER_REAL, 0)
         for number, old in previous.items():
             signal.signal(number, old)
