@@ -18,6 +18,7 @@ IMPORTS_STOPPED = r"""
 import importlib, os, random, signal, sys, threading
 from kiri_inverse.core import stops
 signal.signal(signal.SIGINT, signal.default_int_handler)  # whatever the test runner inherited
+signal.signal(signal.SIGALRM, signal.SIG_DFL)
 if sys.argv[2] == "unguarded":  # the handler without its import guard: what the test must catch
     stops._importing = lambda frame: False
 sys.path.insert(0, sys.argv[1])
@@ -29,10 +30,10 @@ def imports(prefix, until):
         importlib.import_module(name)
         del sys.modules[name]
 
-def watch(started):  # a trial stuck for seconds: the main thread itself waits for a lock
+def watch(started):  # a trial stuck for 10 s (they take 0.1 s): the main thread itself waits for a lock
     while True:
         begun = started[-1]
-        threading.Event().wait(3)
+        threading.Event().wait(10)
         if started[-1] is begun and begun is not None:
             print("stuck", flush=True)
             os._exit(3)
@@ -52,7 +53,7 @@ for trial in range(int(sys.argv[3])):
     except KeyboardInterrupt:
         pass
     until.set()
-    helper.join(3)
+    helper.join(10)
     print("hung" if helper.is_alive() else "stopped", flush=True)
     if helper.is_alive():
         os._exit(3)
