@@ -38,7 +38,6 @@ RETRY = 0.002
 RECEIVED: list[int] = []
 _waiting: list[int] = []  # a stop received and not yet raised (at most one)
 _holds: list[None] = []  # one entry per held block running (appends and pops are atomic)
-_active: list[bool] = []  # whether as_exceptions is active, and retries by SIGALRM can run
 
 
 class Signalled(BaseException):
@@ -61,12 +60,17 @@ def _raise_waiting() -> None:
     raise KeyboardInterrupt if number == signal.SIGINT else Signalled(number)
 
 
+def _retrying() -> bool:
+    """Whether a stop can be tried again later: SIGALRM is :func:`_try`'s (as_exceptions took it)."""
+    return signal.getsignal(signal.SIGALRM) is _try
+
+
 def _stop(number: int, frame: object) -> None:
     """The handler of the stops."""
     RECEIVED.append(number)
     if not _waiting:  # a later one while one waits is noted only
         _waiting.append(number)
-    _try(signal.SIGALRM, frame)
+    _try(number, frame)
 
 
 def _try(_number: int, frame: object) -> None:
@@ -74,7 +78,7 @@ def _try(_number: int, frame: object) -> None:
     main thread is in the import machinery (then again in ``RETRY`` s)."""
     if not _waiting or _holds:
         return
-    if _importing(frame) and _active:
+    if _importing(frame) and _retrying():
         signal.setitimer(signal.ITIMER_REAL, RETRY)
         return
     _raise_waiting()
@@ -99,14 +103,11 @@ def as_exceptions() -> Iterator[None]:
         for number, default in defaults.items():
             if previous[number] is default:
                 signal.signal(number, _try if number == signal.SIGALRM else _stop)
-        if previous[signal.SIGALRM] is signal.SIG_DFL:
-            _active.append(True)
         yield
         if _waiting:  # one came in the import machinery at the very end
             _raise_waiting()
     finally:
         if previous[signal.SIGALRM] is signal.SIG_DFL:
-            _active.clear()
             signal.setitimer(signal.ITIMER_REAL, 0)
         for number, old in previous.items():
             signal.signal(number, old)
@@ -130,5 +131,5 @@ def held() -> Iterator[set[int]]:
         if _waiting and not _holds:
             if threading.current_thread() is threading.main_thread():
                 _raise_waiting()
-            elif _active:  # a block held in another thread: the stop is raised in the main thread
+            elif _retrying():  # a block held in another thread: the stop is raised in the main thread
                 signal.setitimer(signal.ITIMER_REAL, RETRY)
